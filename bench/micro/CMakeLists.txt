@@ -1,0 +1,7 @@
+if(benchmark_FOUND)
+  file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(_bench_sources)
+    add_executable(poegrasp_micro_bench ${_bench_sources})
+    target_link_libraries(poegrasp_micro_bench PRIVATE poegrasp::core benchmark::benchmark benchmark::benchmark_main)
+  endif()
+endif()
