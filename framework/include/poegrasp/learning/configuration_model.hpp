@@ -1,0 +1,54 @@
+// The hand configuration model of Sec. 3.4: a kernel density C(h_c) over joint vectors built
+// from configurations interpolated between the pre-grasp and the grasp and extrapolated past the
+// grasp (Eq. 14-16).
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "poegrasp/hand/hand.hpp"
+#include "poegrasp/math/random.hpp"
+
+namespace poegrasp {
+
+struct ConfigurationModelOptions {
+  int num_kernels = 1000;       ///< K_C, [2, 100000]
+  double beta = 1.0;            ///< gamma range [-beta, beta] of Eq. 15, in units of the pre-grasp distance, (0, 10]
+  double sigma = 0.015708;      ///< joint bandwidth, rad (pi/200), (0, 1]
+  /// Eq. 16's weight exp(-alpha ||h(gamma) - h_g||^2) ("paper"), or the original's exp(-|gamma|).
+  enum class Weight { Paper, Original } weight = Weight::Paper;
+  double alpha = 1.0;           ///< 1/rad^2, [0, inf)
+  void validate() const;
+};
+
+class ConfigurationModel {
+ public:
+  ConfigurationModel() = default;
+  /// Weights are normalised to sum 1 unless `normalised` says they already are (a loaded file).
+  ConfigurationModel(std::vector<Eigen::VectorXd> kernels, std::vector<double> weights, double sigma,
+                     Eigen::VectorXd grasp, bool normalised = false);
+
+  /// log C(h_c), Eq. 16, normalised (weights sum to 1, Gaussian normalised in D dimensions).
+  double logDensity(const Eigen::VectorXd& q) const;
+  /// h_c ~ C: a kernel by weight plus N(0, sigma^2) per joint; the caller clamps and couples.
+  Eigen::VectorXd sample(Rng& rng) const;
+
+  const std::vector<Eigen::VectorXd>& kernels() const { return kernels_; }
+  const std::vector<double>& weights() const { return weights_; }
+  double sigma() const { return sigma_; }
+  const Eigen::VectorXd& grasp() const { return grasp_; }
+  int dimension() const { return static_cast<int>(grasp_.size()); }
+
+ private:
+  std::vector<Eigen::VectorXd> kernels_;
+  std::vector<double> weights_;
+  std::vector<double> cumulative_;
+  double sigma_ = 0.015708;
+  Eigen::VectorXd grasp_;
+};
+
+/// Eq. 14-16: h(gamma) = (1 - gamma) h_g + gamma h_t for gamma in [-beta, beta], each clamped
+/// and coupled by the hand, weighted as Eq. 16.
+ConfigurationModel learnConfigurationModel(const Hand& hand, const Eigen::VectorXd& pregrasp,
+                                           const Eigen::VectorXd& grasp, const ConfigurationModelOptions& options);
+
+}  // namespace poegrasp

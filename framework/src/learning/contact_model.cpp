@@ -1,0 +1,140 @@
+#include "poegrasp/learning/contact_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "poegrasp/core/error.hpp"
+
+namespace poegrasp {
+
+void ContactModelOptions::validate() const {
+  auto bad = [](const char* f, const std::string& why) { throw InputError(std::string("contact model option '") + f + "': " + why); };
+  if (!(cutoff > 0 && cutoff <= 0.1)) bad("cutoff", "must be in (0, 0.1] m");
+  if (!(lambda >= 0 && std::isfinite(lambda))) bad("lambda", "must be >= 0");
+  if (min_features < 1) bad("min_features", "must be >= 1");
+  if (!(sigma_p > 0)) bad("sigma_p", "must be > 0");
+  if (!(kappa_q > 0)) bad("kappa_q", "must be > 0");
+  if (!(sigma_r_scale > 0)) bad("sigma_r_scale", "must be > 0");
+  if (!(sigma_r_min > 0)) bad("sigma_r_min", "must be > 0");
+}
+
+ContactModel::ContactModel(int link, std::string link_name, std::vector<ContactKernel> kernels, KernelBandwidth bw)
+    : link_(link), link_name_(std::move(link_name)), kernels_(std::move(kernels)), bw_(bw) {
+  weight_sum_ = 0.0;
+  for (const auto& k : kernels_) weight_sum_ += k.weight;
+  if (weight_sum_ > 0)
+    for (auto& k : kernels_) k.weight /= weight_sum_;
+}
+
+ContactModel ContactModel::fromNormalised(int link, std::string link_name, std::vector<ContactKernel> kernels,
+                                          KernelBandwidth bw, double weight_sum) {
+  ContactModel m;
+  m.link_ = link;
+  m.link_name_ = std::move(link_name);
+  m.kernels_ = std::move(kernels);
+  m.bw_ = bw;
+  m.weight_sum_ = weight_sum;
+  return m;
+}
+
+double ContactModel::logDensity(const Pose& u, const Eigen::Vector2d& r) const {
+  std::vector<double> terms(kernels_.size());
+  for (std::size_t j = 0; j < kernels_.size(); ++j)
+    terms[j] = std::log(kernels_[j].weight) + logKernel(u, r, kernels_[j].u, kernels_[j].r, bw_);
+  return logSumExp(terms.data(), terms.size());
+}
+
+double ContactModel::logMarginal(const Eigen::Vector2d& r) const {
+  std::vector<double> terms(kernels_.size());
+  for (std::size_t j = 0; j < kernels_.size(); ++j)
+    terms[j] = std::log(kernels_[j].weight) + logGaussianDiag2(r, kernels_[j].r, bw_.sigma_r);
+  return logSumExp(terms.data(), terms.size());
+}
+
+double ContactModel::logConditional(const Pose& u, const Eigen::Vector2d& r) const {
+  return logDensity(u, r) - logMarginal(r);
+}
+
+bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale) const {
+  // Eq. 7: the conditional is a mixture over kernels with weights w_j N_2(r | r_j) / M(r).
+  const Eigen::Vector2d sr = bw_.sigma_r * bandwidth_scale;
+  std::vector<double> logw(kernels_.size());
+  for (std::size_t j = 0; j < kernels_.size(); ++j)
+    logw[j] = std::log(kernels_[j].weight) + logGaussianDiag2(r, kernels_[j].r, sr);
+  const double total = logSumExp(logw.data(), logw.size());
+  if (!std::isfinite(total)) return false;
+  double x = rng.uniform(), acc = 0.0;
+  std::size_t pick = kernels_.size() - 1;
+  for (std::size_t j = 0; j < kernels_.size(); ++j) {
+    acc += std::exp(logw[j] - total);
+    if (x < acc) {
+      pick = j;
+      break;
+    }
+  }
+  // Very small mixture weights underflow to exactly 0 in double; such an r matches no kernel.
+  if (acc == 0.0) return false;
+  const ContactKernel& k = kernels_[pick];
+  u = Pose(sampleGaussian3(rng, k.u.p, bw_.sigma_p), sampleVmf(rng, k.u.q, bw_.kappa_q));
+  return true;
+}
+
+double distanceToLink(const HandLink& link, const Pose& link_pose, const Vec3& point, Vec3* nearest) {
+  const Vec3 local = link_pose.inverse().transform(point);
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_point = Vec3::Zero();
+  for (const auto& piece : link.collision) {
+    Vec3 c;
+    const double d = std::abs(signedDistance(piece, local, &c));
+    if (d < best) {
+      best = d;
+      best_point = c;
+    }
+  }
+  if (nearest) *nearest = link_pose.transform(best_point);
+  return best;
+}
+
+std::optional<ContactModel> learnContactModel(const Hand& hand, const std::vector<Pose>& link_poses, int link,
+                                              const FeatureCloud& features, const ContactModelOptions& o) {
+  o.validate();
+  const HandDescription& desc = hand.description();
+  if (link < 0 || link >= desc.numLinks()) throw InputError("contact model: link index out of range");
+  const HandLink& L = desc.links[static_cast<std::size_t>(link)];
+  if (!L.hasGeometry()) return std::nullopt;
+  const Pose& s = link_poses[static_cast<std::size_t>(link)];
+  std::vector<ContactKernel> kernels;
+  std::vector<Eigen::Vector2d> curvatures;
+  for (const SurfaceFeature& f : features.features) {
+    // Cheap reject before the exact distance: the link is at most a few cm across.
+    if ((f.p - s.p).squaredNorm() > 0.04) continue;
+    Vec3 a;
+    const double d = distanceToLink(L, s, f.p, &a);
+    if (!(d < o.cutoff)) continue;  // Eq. 11 cut-off
+    if (o.require_normal_facing && d > 1e-9 && f.normal().dot(a - f.p) < 0.0) continue;
+    ContactKernel k;
+    k.u = f.pose().inverse() * s;  // Eq. 12: u_ij = v_j^-1 o s_i
+    k.r = f.r;
+    k.weight = std::exp(-o.lambda * d * d);  // Eq. 11
+    kernels.push_back(k);
+    curvatures.push_back(f.r);
+  }
+  if (static_cast<int>(kernels.size()) < o.min_features) return std::nullopt;
+  // Scott's rule for a 2-D Gaussian kernel: sigma = std * n^(-1/(d+4)), d = 2.
+  const double n = static_cast<double>(curvatures.size());
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero(), var = Eigen::Vector2d::Zero();
+  for (const auto& r : curvatures) mean += r;
+  mean /= n;
+  for (const auto& r : curvatures) var += (r - mean).cwiseAbs2();
+  var /= std::max(1.0, n - 1.0);
+  KernelBandwidth bw;
+  bw.sigma_p = o.sigma_p;
+  bw.kappa_q = o.kappa_q;
+  for (int c = 0; c < 2; ++c)
+    bw.sigma_r[c] = std::max(o.sigma_r_min, o.sigma_r_scale * std::sqrt(var[c]) * std::pow(n, -1.0 / 6.0));
+  return ContactModel(link, L.name, std::move(kernels), bw);
+}
+
+}  // namespace poegrasp
