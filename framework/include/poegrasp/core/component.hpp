@@ -7,7 +7,7 @@
 namespace poegrasp {
 
 /// The plugin families. Each has an interface in framework/include/poegrasp/<family>.
-enum class ComponentKind { Expert, Optimiser, Hand, HandDriver };
+enum class ComponentKind { Expert, Optimiser, Hand, HandDriver, Planner };
 
 inline const char* toString(ComponentKind k) {
   switch (k) {
@@ -15,6 +15,7 @@ inline const char* toString(ComponentKind k) {
     case ComponentKind::Optimiser: return "optimiser";
     case ComponentKind::Hand: return "hand";
     case ComponentKind::HandDriver: return "hand_driver";
+    case ComponentKind::Planner: return "planner";
   }
   return "unknown";
 }

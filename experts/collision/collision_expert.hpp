@@ -1,0 +1,35 @@
+// The soft collision expert W(h_w, h_c) of Eq. 24-25: a cost rising exponentially with the
+// deepest penetration of any hand link through the object's point cloud. A link point is behind
+// the surface when it lies on the inner side of the tangent plane of its nearest cloud feature
+// (the cloud's normals face outwards, towards the cameras); its depth is that distance.
+#pragma once
+#include <vector>
+
+#include "poegrasp/expert/expert.hpp"
+
+namespace poegrasp::experts {
+
+struct CollisionExpertOptions {
+  double rate = 100.0;          ///< 1/m: log W = -weight * (exp(rate * depth) - 1), [0, 1000]
+  double search_radius = 0.02;  ///< m: nearest-feature search radius for the inside test, (0, 0.1]
+  int max_points = 15000;       ///< object points used (subsampled evenly above this), [100, 1e7]
+  void validate() const;
+};
+
+class CollisionExpert : public Expert {
+ public:
+  explicit CollisionExpert(CollisionExpertOptions options = {});
+  ExpertTerm term() const override { return ExpertTerm::Collision; }
+  std::shared_ptr<const PreparedExpert> prepare(const PlanningScene& scene) const override;
+  const CollisionExpertOptions& options() const { return options_; }
+
+ private:
+  CollisionExpertOptions options_;
+};
+
+/// The deepest penetration (m, >= 0) of the given link poses through the features; the brute
+/// force reference loops over every feature.
+double deepestPenetration(const HandDescription& hand, const Pose* link_poses, const FeatureCloud& features,
+                          double search_radius);
+
+}  // namespace poegrasp::experts

@@ -1,0 +1,56 @@
+// The objective of grasp optimisation: forward kinematics (Eq. 22), the product of the
+// likelihood experts (Eq. 23), the collision expert at selection steps (Eq. 24-25) and the
+// cross-type normalisation (Eq. 26). Shared, read-only, by every optimiser.
+#pragma once
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "poegrasp/expert/expert.hpp"
+#include "poegrasp/inference/grasp.hpp"
+#include "poegrasp/inference/scene.hpp"
+
+namespace poegrasp {
+
+struct ObjectiveOptions {
+  /// Cross-type normalisation: Eq. 26 raises L_Q to N_max / N_g ("paper"); the original adds
+  /// (N_max - n) p log(mean active contact likelihood) ("additive").
+  enum class Normalisation { Paper, Additive } normalisation = Normalisation::Paper;
+  double additive_p = 1.4;  ///< p of the additive penalty, [0, 10]
+  double table_margin = 0.002;  ///< m: a link vertex below table_height - margin collides with the table
+  int threads = 1;          ///< worker threads for batch evaluation, [1, 256]
+  void validate() const;
+};
+
+class Objective {
+ public:
+  Objective(const PlanningScene& scene, std::vector<std::shared_ptr<const Expert>> experts, ObjectiveOptions options);
+
+  const PlanningScene& scene() const { return scene_; }
+  const ObjectiveOptions& options() const { return options_; }
+
+  /// Fills log_contact, log_configuration and log_likelihood (Eq. 23) of every grasp.
+  void evaluateLikelihood(std::vector<Grasp>& grasps) const;
+  /// Also fills log_collision, table_collision and log_normalised (Eq. 26, with W of Eq. 24-25).
+  void evaluateSelection(std::vector<Grasp>& grasps) const;
+  /// Same as evaluateSelection but with every expert's brute-force reference.
+  void evaluateSelectionReference(std::vector<Grasp>& grasps) const;
+
+  /// log ||L^g|| from the terms already in g (Eq. 26 or the additive option).
+  double normalised(const Grasp& g) const;
+  /// True if any link vertex is below the table.
+  bool collidesWithTable(const std::vector<Pose>& link_poses) const;
+
+  /// Runs f(begin, end) over [0, n) on the configured number of threads, in fixed blocks so the
+  /// split does not depend on timing (results never depend on the thread count).
+  void parallelFor(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) const;
+
+ private:
+  void evaluate(std::vector<Grasp>& grasps, bool selection, bool reference) const;
+  const PlanningScene& scene_;
+  std::vector<std::shared_ptr<const PreparedExpert>> prepared_;
+  std::vector<ExpertTerm> terms_;
+  ObjectiveOptions options_;
+};
+
+}  // namespace poegrasp

@@ -1,0 +1,78 @@
+// The query density of Sec. 4.1: where link L_i can be placed on a new object, built by Alg. 1
+// from the link's contact model M_i and the object's features, and represented by K_Q weighted
+// pose kernels (Eq. 21). Evaluated in the hot loop of Eq. 23, so it has a fast path (a k-d tree
+// over position and orientation, with a cut-off) and a brute-force reference with the same
+// cut-off semantics.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "poegrasp/cloud/point_cloud.hpp"
+#include "poegrasp/inference/pose_index.hpp"
+#include "poegrasp/learning/contact_model.hpp"
+#include "poegrasp/math/kernels.hpp"
+
+namespace poegrasp {
+
+struct QueryDensityOptions {
+  int num_kernels = 5000;  ///< K_Q (Table 1: 5000 for 1 view, 2000 for 7 views), [1, 1000000]
+  /// Kernel bandwidth: Silverman's rule of thumb on the sampled positions (Sec. 4.1, the paper),
+  /// or the contact model's own sigma_p (the original).
+  bool silverman = true;
+  double sigma_p_min = 0.002;  ///< m, floor of the Silverman bandwidth
+  double sigma_p_max = 0.02;   ///< m, ceiling of the Silverman bandwidth
+  /// Kernels whose log value is more than this below their peak are ignored (the original cuts
+  /// at 5 sigma_p and 1 - |q.q'| > 25 / kappa, i.e. e^-25).
+  double cutoff = 25.0;
+  int max_retries = 100;        ///< re-draws of (v, r) when r matches no model feature
+  int max_widenings = 10;       ///< then the curvature bandwidth is doubled, up to this many times
+  /// Bandwidth of the object model O(v, r) (Eq. 9) used for sampling test features.
+  double object_sigma_p = 0.002;   ///< m
+  double object_kappa_q = 400.0;
+  double object_sigma_r = 2.0;     ///< 1/m
+  void validate() const;
+};
+
+class QueryDensity {
+ public:
+  QueryDensity() = default;
+  /// Kernels with raw weights (Alg. 1's w_ij = M_i(r)); normalised here, the raw sum kept.
+  QueryDensity(int link, std::vector<Pose> kernels, std::vector<double> raw_weights, double sigma_p, double kappa,
+               double cutoff);
+
+  int link() const { return link_; }
+  std::size_t size() const { return poses_.size(); }
+  const std::vector<Pose>& kernels() const { return poses_; }
+  const std::vector<double>& weights() const { return weights_; }
+  double rawWeightSum() const { return raw_weight_sum_; }
+  double sigmaP() const { return sigma_p_; }
+  double kappa() const { return kappa_; }
+
+  /// log Q_i(s), Eq. 21, over the kernels within the cut-off (k-d tree). Never -inf: a pose
+  /// farther than the cut-off from every kernel gets floorLog().
+  double logDensity(const Pose& s) const;
+  /// The same quantity by brute force over every kernel (the reference of the fast path).
+  double logDensityReference(const Pose& s) const;
+  /// The value of a kernel of average weight exactly at the cut-off: the finite floor.
+  double floorLog() const { return floor_log_; }
+  /// A pose drawn from Q_i (kernel by weight, then perturbed by the kernel).
+  Pose sample(Rng& rng) const;
+
+ private:
+  int link_ = -1;
+  std::vector<Pose> poses_;
+  std::vector<double> weights_, log_weights_, cumulative_;
+  double raw_weight_sum_ = 0.0;
+  double sigma_p_ = 0.005, kappa_ = 200.0, cutoff_ = 25.0;
+  double log_norm_ = 0.0;  // log N_3 normaliser + log C_4 + kappa - log 2
+  double floor_log_ = 0.0;
+  bool use_index_ = true;
+  PoseIndex index_;
+};
+
+/// Alg. 1: K_Q samples (v, r) ~ O, u ~ M_i(u | r), weight M_i(r), s = v o u. Deterministic for a
+/// seed: sample j draws from Rng(seed, j).
+QueryDensity buildQueryDensity(const ContactModel& model, const FeatureCloud& object, const QueryDensityOptions& options,
+                               std::uint64_t seed);
+
+}  // namespace poegrasp

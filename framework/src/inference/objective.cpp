@@ -1,0 +1,150 @@
+#include "poegrasp/inference/objective.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "poegrasp/core/error.hpp"
+
+namespace poegrasp {
+
+int PlanningScene::maxDensities() const {
+  int n = 0;
+  for (const auto& d : densities) n = std::max(n, static_cast<int>(d.size()));
+  return n;
+}
+
+void ObjectiveOptions::validate() const {
+  if (!(additive_p >= 0 && additive_p <= 10)) throw InputError("objective option 'additive_p': must be in [0, 10]");
+  if (!(table_margin >= 0 && table_margin < 0.1)) throw InputError("objective option 'table_margin': must be in [0, 0.1) m");
+  if (threads < 1 || threads > 256) throw InputError("objective option 'threads': must be in [1, 256]");
+}
+
+Objective::Objective(const PlanningScene& scene, std::vector<std::shared_ptr<const Expert>> experts, ObjectiveOptions options)
+    : scene_(scene), options_(options) {
+  options_.validate();
+  if (!scene.hand) throw InternalError("objective: scene has no hand");
+  for (const auto& e : experts) {
+    prepared_.push_back(e->prepare(scene));
+    terms_.push_back(e->term());
+  }
+}
+
+void Objective::parallelFor(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) const {
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), std::max<std::size_t>(1, n / 64));
+  if (threads <= 1) {
+    f(0, n);
+    return;
+  }
+  // Fixed blocks, claimed in order by the workers: the partition of the work is deterministic;
+  // each candidate's result depends only on that candidate, so the output is identical.
+  const std::size_t block = std::max<std::size_t>(32, n / (threads * 8));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t b = next.fetch_add(block);
+      if (b >= n) return;
+      try {
+        f(b, std::min(n, b + block));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+bool Objective::collidesWithTable(const std::vector<Pose>& link_poses) const {
+  const HandDescription& d = scene_.hand->description();
+  const double limit = scene_.table_height - options_.table_margin;
+  for (int l = 0; l < d.numLinks(); ++l) {
+    for (const auto& piece : d.links[static_cast<std::size_t>(l)].collision)
+      for (const Vec3& v : piece.vertices)
+        if (link_poses[static_cast<std::size_t>(l)].transform(v).z() < limit) return true;
+  }
+  return false;
+}
+
+double Objective::normalised(const Grasp& g) const {
+  const int n = static_cast<int>(scene_.densities[static_cast<std::size_t>(g.type)].size());
+  const int nmax = scene_.maxDensities();
+  if (n == 0) return -std::numeric_limits<double>::infinity();
+  if (options_.normalisation == ObjectiveOptions::Normalisation::Paper) {
+    // Eq. 26: ||L^g|| = L_W L_C (L_Q)^(N_max / N_g).
+    return g.log_collision + g.log_configuration + (static_cast<double>(nmax) / n) * g.log_contact;
+  }
+  // The original: L_W L_C L_Q plus (N_max - n) p log(mean active contact likelihood).
+  return g.log_collision + g.log_configuration + g.log_contact + (nmax - n) * options_.additive_p * (g.log_contact / n);
+}
+
+void Objective::evaluate(std::vector<Grasp>& grasps, bool selection, bool reference) const {
+  const Hand& hand = *scene_.hand;
+  const std::size_t links = static_cast<std::size_t>(hand.description().numLinks());
+  // Group by type: experts evaluate batches of one type. Candidates of one type are contiguous
+  // in practice, so runs are found in one pass.
+  parallelFor(grasps.size(), [&](std::size_t begin, std::size_t end) {
+    std::vector<Pose> poses, one;
+    std::vector<double> values;
+    std::size_t i = begin;
+    while (i < end) {
+      std::size_t j = i;
+      while (j < end && grasps[j].type == grasps[i].type) ++j;
+      const std::size_t n = j - i;
+      poses.resize(n * links);
+      for (std::size_t k = 0; k < n; ++k) {
+        hand.forwardKinematics(grasps[i + k].wrist, grasps[i + k].joints, one);
+        std::copy(one.begin(), one.end(), poses.begin() + static_cast<std::ptrdiff_t>(k * links));
+      }
+      ExpertBatch batch{grasps[i].type, &grasps[i], n, poses.data()};
+      values.resize(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        grasps[i + k].log_contact = 0.0;
+        grasps[i + k].log_configuration = 0.0;
+        if (selection) grasps[i + k].log_collision = 0.0;
+      }
+      for (std::size_t e = 0; e < prepared_.size(); ++e) {
+        if (terms_[e] == ExpertTerm::Collision && !selection) continue;
+        if (reference)
+          prepared_[e]->evaluateReference(batch, values.data());
+        else
+          prepared_[e]->evaluate(batch, values.data());
+        for (std::size_t k = 0; k < n; ++k) {
+          Grasp& g = grasps[i + k];
+          switch (terms_[e]) {
+            case ExpertTerm::Contact: g.log_contact += values[k]; break;
+            case ExpertTerm::Configuration: g.log_configuration += values[k]; break;
+            case ExpertTerm::Collision: g.log_collision += values[k]; break;
+          }
+        }
+      }
+      for (std::size_t k = 0; k < n; ++k) {
+        Grasp& g = grasps[i + k];
+        g.log_likelihood = g.log_contact + g.log_configuration;  // Eq. 23
+        if (selection) {
+          g.table_collision = collidesWithTable(
+              std::vector<Pose>(poses.begin() + static_cast<std::ptrdiff_t>(k * links),
+                                poses.begin() + static_cast<std::ptrdiff_t>((k + 1) * links)));
+          g.log_normalised = normalised(g);
+        }
+      }
+      i = j;
+    }
+  });
+}
+
+void Objective::evaluateLikelihood(std::vector<Grasp>& grasps) const { evaluate(grasps, false, false); }
+void Objective::evaluateSelection(std::vector<Grasp>& grasps) const { evaluate(grasps, true, false); }
+void Objective::evaluateSelectionReference(std::vector<Grasp>& grasps) const { evaluate(grasps, true, true); }
+
+}  // namespace poegrasp

@@ -1,0 +1,163 @@
+#include "poegrasp/inference/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "poegrasp/core/error.hpp"
+#include "poegrasp/core/log.hpp"
+
+namespace poegrasp {
+
+using Clock = std::chrono::steady_clock;
+static double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void PlannerOptions::validate() const {
+  query.validate();
+  objective.validate();
+  if (initial_candidates < 1 || initial_candidates > 10000000) throw InputError("planner 'initial_candidates': must be in [1, 1e7]");
+  if (!(cluster_position >= 0)) throw InputError("planner 'cluster_position': must be >= 0 m");
+  if (!(cluster_angle >= 0 && cluster_angle <= M_PI)) throw InputError("planner 'cluster_angle': must be in [0, pi] rad");
+  if (max_output < 1) throw InputError("planner 'max_output': must be >= 1");
+}
+
+Planner::Planner(std::shared_ptr<const Hand> hand, std::vector<std::shared_ptr<const Expert>> experts,
+                 std::vector<std::shared_ptr<const Optimiser>> chain, PlannerOptions options)
+    : hand_(std::move(hand)), experts_(std::move(experts)), chain_(std::move(chain)), options_(std::move(options)) {
+  options_.validate();
+  if (!hand_) throw InputError("planner: no hand");
+}
+
+PlanningScene Planner::buildScene(std::shared_ptr<const ModelFile> model, const FeatureCloud& features,
+                                  std::uint64_t seed) const {
+  if (features.empty()) throw InputError("planner: the object cloud has no surface features");
+  PlanningScene scene;
+  scene.hand = hand_;
+  scene.model = model;
+  scene.features = features;
+  scene.densities.resize(model->types.size());
+  // One job per (type, contact model); each density has its own seed, so the result does not
+  // depend on how jobs are spread over threads.
+  std::vector<std::pair<std::size_t, std::size_t>> jobs;
+  for (std::size_t g = 0; g < model->types.size(); ++g) {
+    scene.densities[g].resize(model->types[g].contacts.size());
+    for (std::size_t i = 0; i < model->types[g].contacts.size(); ++i) jobs.emplace_back(g, i);
+  }
+  ObjectiveOptions par = options_.objective;
+  PlanningScene empty;
+  empty.hand = hand_;
+  Objective runner(empty, {}, par);
+  runner.parallelFor(jobs.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      const auto [g, i] = jobs[k];
+      scene.densities[g][i] = buildQueryDensity(model->types[g].contacts[i], features, options_.query,
+                                                seed ^ (0x9E3779B97F4A7C15ULL * (g * 1000 + i + 1)));
+    }
+  });
+  return scene;
+}
+
+std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, std::uint64_t seed) const {
+  std::vector<int> types;
+  for (int g = 0; g < scene.numTypes(); ++g)
+    if (!scene.densities[static_cast<std::size_t>(g)].empty()) types.push_back(g);
+  if (types.empty()) throw InputError("planner: the model has no grasp type with a contact model");
+  const std::size_t per_type = std::max<std::size_t>(1, static_cast<std::size_t>(total) / types.size());
+  std::vector<Grasp> out(per_type * types.size());
+  const Hand& hand = *hand_;
+  Objective runner(scene, {}, options_.objective);
+  runner.parallelFor(out.size(), [&](std::size_t b, std::size_t e) {
+    std::vector<Pose> poses;
+    for (std::size_t k = b; k < e; ++k) {
+      const int g = types[k / per_type];
+      const auto& dens = scene.densities[static_cast<std::size_t>(g)];
+      Grasp& grasp = out[k];
+      grasp.type = g;
+      grasp.id = k;
+      Rng rng(seed, k);
+      const std::size_t i = rng.index(dens.size());  // a link uniformly (Sec. 4.2)
+      grasp.seed_link = dens[i].link();
+      const Pose s = dens[i].sample(rng);
+      grasp.joints = hand.clampAndCouple(scene.model->types[static_cast<std::size_t>(g)].configuration.sample(rng));
+      hand.forwardKinematics(Pose::identity(), grasp.joints, poses);
+      // wrist o T_link = s  =>  wrist = s o T_link^-1
+      grasp.wrist = s * poses[static_cast<std::size_t>(grasp.seed_link)].inverse();
+    }
+  });
+  return out;
+}
+
+std::vector<Waypoint> Planner::approachPath(const GraspTypeModel& type, const Grasp& g) const {
+  std::vector<Waypoint> path;
+  if (type.path.empty()) return {Waypoint{g.wrist, g.joints}};
+  const Waypoint& demo_grasp = type.path.back();
+  const Pose rel_base = demo_grasp.wrist.inverse();
+  for (const Waypoint& w : type.path) {
+    Waypoint out;
+    out.wrist = g.wrist * (rel_base * w.wrist);
+    out.joints = hand_->clampAndCouple(g.joints + (w.joints - demo_grasp.joints));
+    path.push_back(out);
+  }
+  path.back() = Waypoint{g.wrist, g.joints};
+  return path;
+}
+
+std::vector<Grasp> clusterGrasps(const std::vector<Grasp>& ranked, double position, double angle, std::size_t max_output) {
+  std::vector<Grasp> kept;
+  for (const Grasp& g : ranked) {
+    bool duplicate = false;
+    for (const Grasp& k : kept)
+      if (k.type == g.type && (k.wrist.p - g.wrist.p).norm() < position && quatAngle(k.wrist.q, g.wrist.q) < angle) {
+        duplicate = true;
+        break;
+      }
+    if (!duplicate) kept.push_back(g);
+    if (kept.size() >= max_output) break;
+  }
+  return kept;
+}
+
+PlanResult Planner::plan(std::shared_ptr<const ModelFile> model, const FeatureCloud& features, std::uint64_t seed) const {
+  const auto t0 = Clock::now();
+  if (!model || model->types.empty()) throw InputError("planner: the model has no grasp types");
+  PlanResult result;
+  log::info("query densities: " + std::to_string(model->types.size()) + " grasp types, K_Q = " +
+            std::to_string(options_.query.num_kernels));
+  const PlanningScene scene = buildScene(model, features, seed);
+  for (const auto& t : scene.densities) {
+    std::vector<double> sums;
+    for (const auto& d : t) sums.push_back(d.rawWeightSum());
+    result.density_weight_sums.push_back(sums);
+  }
+  result.seconds_query = since(t0);
+  const auto t1 = Clock::now();
+  const Objective objective(scene, experts_, options_.objective);
+  std::vector<Grasp> grasps = seedGrasps(scene, options_.initial_candidates, seed ^ 0x2545F4914F6CDD1DULL);
+  log::info("optimising " + std::to_string(grasps.size()) + " seed grasps");
+  std::uint64_t stage_seed = seed;
+  for (const auto& opt : chain_) {
+    stage_seed = stage_seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    result.stages.push_back(opt->optimise(objective, grasps, stage_seed));
+  }
+  // Final ranking (Alg. 2's last line): Eq. 26 with the collision expert.
+  objective.evaluateSelection(grasps);
+  std::stable_sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
+    if (a.log_normalised != b.log_normalised) return a.log_normalised > b.log_normalised;
+    return a.id < b.id;
+  });
+  result.candidates_final = grasps.size();
+  std::vector<Grasp> free;
+  for (const Grasp& g : grasps)
+    if (!g.table_collision) free.push_back(g);
+  result.candidates_collision_free = free.size();
+  result.seconds_optimisation = since(t1);
+  for (const Grasp& g : clusterGrasps(free, options_.cluster_position, options_.cluster_angle,
+                                      static_cast<std::size_t>(options_.max_output))) {
+    const GraspTypeModel& type = model->types[static_cast<std::size_t>(g.type)];
+    result.grasps.push_back(PlannedGrasp{g, type.name, approachPath(type, g)});
+  }
+  result.seconds_total = since(t0);
+  return result;
+}
+
+}  // namespace poegrasp

@@ -1,0 +1,90 @@
+#include "simulated_annealing.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "poegrasp/core/error.hpp"
+#include "poegrasp/core/log.hpp"
+#include "poegrasp/math/kernels.hpp"
+
+namespace poegrasp::optimisers {
+
+void SimulatedAnnealingOptions::validate() const {
+  auto bad = [](const char* f, const std::string& why) { throw InputError(std::string("simulated annealing '") + f + "': " + why); };
+  if (steps < 1 || steps > 100000) bad("steps", "must be in [1, 100000]");
+  if (!(t_first > 0 && t_first <= 100)) bad("t_first", "must be in (0, 100]");
+  if (!(t_last > 0 && t_last <= 100)) bad("t_last", "must be in (0, 100]");
+  for (int s : selection_steps)
+    if (s < 1 || s > steps) bad("selection_steps", "each step must be in [1, steps]");
+  if (!(keep_fraction > 0 && keep_fraction <= 1)) bad("keep_fraction", "must be in (0, 1]");
+  if (!(energy > 0)) bad("energy", "must be > 0");
+  if (!(position_step >= 0) || !(orientation_kappa > 0) || !(joint_step >= 0)) bad("position_step", "proposal scales must be >= 0 (kappa > 0)");
+}
+
+SimulatedAnnealing::SimulatedAnnealing(SimulatedAnnealingOptions options) : options_(std::move(options)) { options_.validate(); }
+
+void rankByNormalised(std::vector<Grasp>& grasps) {
+  std::stable_sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
+    if (a.log_normalised != b.log_normalised) return a.log_normalised > b.log_normalised;
+    return a.id < b.id;
+  });
+}
+
+OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::vector<Grasp>& grasps, std::uint64_t seed) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimulatedAnnealingOptions& o = options_;
+  const Hand& hand = *objective.scene().hand;
+  OptimiserReport report;
+  report.name = "simulated_annealing";
+  report.candidates_in = grasps.size();
+  objective.evaluateLikelihood(grasps);
+  report.evaluations += grasps.size();
+  std::vector<Grasp> proposals;
+  for (int k = 1; k <= o.steps; ++k) {
+    if (std::find(o.selection_steps.begin(), o.selection_steps.end(), k) != o.selection_steps.end()) {
+      objective.evaluateSelection(grasps);
+      rankByNormalised(grasps);
+      const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(o.keep_fraction * grasps.size())));
+      if (keep < grasps.size()) grasps.resize(keep);
+      // Keep candidates of one type contiguous (experts evaluate per-type batches), in a
+      // deterministic order.
+      std::stable_sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
+        return a.type != b.type ? a.type < b.type : a.id < b.id;
+      });
+    }
+    const double t = o.steps == 1 ? o.t_first : o.t_first + (o.t_last - o.t_first) * (k - 1) / (o.steps - 1);
+    // Proposals (reference-parameters.md, the original's): each candidate draws from its own
+    // stream for this step, so the result does not depend on the thread count.
+    proposals = grasps;
+    const std::uint64_t step_seed = seed ^ (0xA24BAED4963EE407ULL * static_cast<std::uint64_t>(k));
+    objective.parallelFor(proposals.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t m = b; m < e; ++m) {
+        Grasp& g = proposals[m];
+        Rng rng(step_seed, g.id);
+        const double step = std::abs(rng.normal(0.0, o.position_step * t));
+        g.wrist.p += rng.unitVector() * step;
+        g.wrist.q = sampleVmf(rng, g.wrist.q, o.orientation_kappa / (t * t));
+        Eigen::VectorXd q = g.joints;
+        for (int j = 0; j < q.size(); ++j) q[j] += rng.normal(0.0, o.joint_step * t);
+        g.joints = hand.clampAndCouple(q);
+      }
+    });
+    objective.evaluateLikelihood(proposals);
+    report.evaluations += proposals.size();
+    const double scale = o.energy * t;
+    for (std::size_t m = 0; m < grasps.size(); ++m) {
+      const double delta = proposals[m].log_likelihood - grasps[m].log_likelihood;
+      Rng rng(step_seed ^ 0x5851F42D4C957F2DULL, grasps[m].id);
+      if (delta >= 0 || rng.uniform() < std::exp(delta / scale)) grasps[m] = proposals[m];
+    }
+    if (k % 50 == 0 || k == o.steps) log::progress("simulated annealing", static_cast<std::size_t>(k), static_cast<std::size_t>(o.steps));
+  }
+  objective.evaluateSelection(grasps);
+  rankByNormalised(grasps);
+  report.candidates_out = grasps.size();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace poegrasp::optimisers
