@@ -103,7 +103,7 @@ std::optional<ContactModel> learnContactModel(const Hand& hand, const std::vecto
   const HandDescription& desc = hand.description();
   if (link < 0 || link >= desc.numLinks()) throw InputError("contact model: link index out of range");
   const HandLink& L = desc.links[static_cast<std::size_t>(link)];
-  if (!L.hasGeometry()) return std::nullopt;
+  if (!L.hasGeometry() || !L.contact) return std::nullopt;
   const Pose& s = link_poses[static_cast<std::size_t>(link)];
   std::vector<ContactKernel> kernels;
   std::vector<Eigen::Vector2d> curvatures;

@@ -1,0 +1,24 @@
+// Plugin export of the soft collision expert (Eq. 24-25).
+#include "collision_expert.hpp"
+#include "poegrasp/plugin/export.hpp"
+
+namespace {
+poegrasp::ParamSchema schema() {
+  poegrasp::ParamSchema s;
+  s.addDouble("rate", 100.0).range(0, 1000).withUnit("1/m").withDoc("log W = -(exp(rate * depth) - 1)");
+  s.addDouble("search_radius", 0.02).range(1e-4, 0.1).withUnit("m").withDoc("nearest-feature radius of the inside test");
+  s.addInt("max_points", 15000).range(100, 1e7).withDoc("object points used (evenly subsampled above this)");
+  return s;
+}
+std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
+  poegrasp::experts::CollisionExpertOptions o;
+  o.rate = p.getDouble("rate");
+  o.search_radius = p.getDouble("search_radius");
+  o.max_points = static_cast<int>(p.getInt("max_points"));
+  return std::make_shared<poegrasp::experts::CollisionExpert>(o);
+}
+}  // namespace
+
+POEGRASP_EXPORT_COMPONENT(collision_expert, poegrasp::ComponentKind::Expert,
+                          "soft collision expert: exponential in the deepest penetration through the cloud (Eq. 24-25)",
+                          schema, make);

@@ -1,0 +1,1 @@
+poegrasp_add_plugin(configuration_expert SOURCES configuration_expert.cpp plugin.cpp)

@@ -1,0 +1,20 @@
+// Plugin export of the contact expert (Eq. 21, 23).
+#include "contact_expert.hpp"
+#include "poegrasp/plugin/export.hpp"
+
+namespace {
+poegrasp::ParamSchema schema() {
+  poegrasp::ParamSchema s;
+  s.addBool("weight_by_match", false)
+      .withDoc("scale each query density by its raw weight sum relative to the type's largest (the original's option)");
+  return s;
+}
+std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
+  poegrasp::experts::ContactExpertOptions o;
+  o.weight_by_match = p.getBool("weight_by_match");
+  return std::make_shared<poegrasp::experts::ContactExpert>(o);
+}
+}  // namespace
+
+POEGRASP_EXPORT_COMPONENT(contact_expert, poegrasp::ComponentKind::Expert,
+                          "contact expert: query densities at the link poses (Eq. 21, 23)", schema, make);

@@ -1,0 +1,33 @@
+// The grasps file written by `poegrasp plan` and read by execute, render and view
+// (docs/grasps-format.md): JSON, metres and radians, quaternions as (w, x, y, z).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "poegrasp/inference/planner.hpp"
+
+namespace poegrasp {
+
+struct GraspsFile {
+  static constexpr int kVersion = 1;
+  std::string hand;
+  std::vector<std::string> joint_names;
+  std::uint64_t seed = 0;
+  int threads = 1;
+  std::string model_path, cloud_path, preset;
+  std::string config_yaml;           ///< the resolved config graph
+  std::optional<Pose> object_pose;   ///< from the scan's sidecar, when there is one
+  std::string object_path;           ///< from the sidecar, when there is one
+  double seconds_query = 0, seconds_optimisation = 0, seconds_total = 0;
+  std::size_t candidates_final = 0, candidates_collision_free = 0;
+  std::vector<std::string> type_names;
+  std::vector<PlannedGrasp> grasps;  ///< ranked, best first
+};
+
+std::string graspsToJson(const GraspsFile& file);
+void saveGrasps(const std::string& path, const GraspsFile& file);
+/// InputError naming the file and the problem (not JSON, wrong format/version, missing field).
+GraspsFile loadGrasps(const std::string& path);
+
+}  // namespace poegrasp

@@ -1,0 +1,112 @@
+#include "ceres_refinement.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "poegrasp/core/error.hpp"
+
+namespace poegrasp::optimisers {
+
+void CeresRefinementOptions::validate() const {
+  if (max_iterations < 1 || max_iterations > 10000) throw InputError("ceres refinement 'max_iterations': must be in [1, 10000]");
+  if (max_candidates < 0) throw InputError("ceres refinement 'max_candidates': must be >= 0");
+  if (!(margin > 0 && margin <= 1e6)) throw InputError("ceres refinement 'margin': must be in (0, 1e6]");
+  if (!(relative_step > 0 && relative_step <= 0.1)) throw InputError("ceres refinement 'relative_step': must be in (0, 0.1]");
+}
+
+CeresRefinement::CeresRefinement(CeresRefinementOptions options) : options_(options) { options_.validate(); }
+
+namespace {
+
+// Ceres calls this from its own loop: no exception may escape; a failure is recorded and the
+// evaluation reported as failed, which makes Ceres stop or shrink the step.
+struct Residual {
+  const Objective* objective = nullptr;
+  const LocalParameterisation* param = nullptr;
+  double m = 0.0;
+  mutable std::size_t evaluations = 0;
+  mutable double best = -1e300;
+  mutable Grasp best_grasp;
+  mutable std::exception_ptr error;
+
+  bool operator()(double const* const* x, double* residual) const {
+    try {
+      Grasp g = param->apply(x[0]);
+      const double v = logLikelihoodOf(*objective, g);
+      ++evaluations;
+      if (!std::isfinite(v)) return false;
+      if (v > best) {
+        best = v;
+        best_grasp = g;
+      }
+      residual[0] = std::sqrt(2.0 * std::max(0.0, m - v));
+      return true;
+    } catch (...) {
+      if (!error) error = std::current_exception();
+      return false;
+    }
+  }
+};
+
+}  // namespace
+
+OptimiserReport CeresRefinement::optimise(const Objective& objective, std::vector<Grasp>& grasps, std::uint64_t) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  OptimiserReport report;
+  report.name = "ceres_refinement";
+  report.candidates_in = grasps.size();
+  objective.evaluateLikelihood(grasps);
+  std::vector<std::size_t> order(grasps.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return grasps[a].log_likelihood > grasps[b].log_likelihood; });
+  if (options_.max_candidates > 0 && order.size() > static_cast<std::size_t>(options_.max_candidates))
+    order.resize(static_cast<std::size_t>(options_.max_candidates));
+  std::atomic<std::size_t> evaluations{0};
+  const Hand& hand = *objective.scene().hand;
+  objective.parallelFor(order.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      Grasp& g = grasps[order[k]];
+      LocalParameterisation param(hand, g, options_.bounds);
+      std::vector<double> x = param.start();
+      auto* residual = new Residual;
+      residual->objective = &objective;
+      residual->param = &param;
+      residual->m = g.log_likelihood + options_.margin;
+      residual->best = g.log_likelihood;
+      residual->best_grasp = g;
+      ceres::NumericDiffOptions nd;
+      nd.relative_step_size = options_.relative_step;
+      auto* cost = new ceres::DynamicNumericDiffCostFunction<Residual, ceres::CENTRAL>(residual, ceres::TAKE_OWNERSHIP, nd);
+      cost->AddParameterBlock(param.size());
+      cost->SetNumResiduals(1);
+      ceres::Problem problem;
+      problem.AddResidualBlock(cost, nullptr, x.data());
+      for (int i = 0; i < param.size(); ++i) {
+        problem.SetParameterLowerBound(x.data(), i, param.lower()[static_cast<std::size_t>(i)]);
+        problem.SetParameterUpperBound(x.data(), i, param.upper()[static_cast<std::size_t>(i)]);
+      }
+      ceres::Solver::Options so;
+      so.max_num_iterations = options_.max_iterations;
+      so.linear_solver_type = ceres::DENSE_QR;
+      so.minimizer_progress_to_stdout = false;
+      so.logging_type = ceres::SILENT;
+      so.num_threads = 1;  // candidates are already spread over the threads
+      ceres::Solver::Summary summary;
+      ceres::Solve(so, &problem, &summary);
+      if (residual->error) std::rethrow_exception(residual->error);
+      evaluations += residual->evaluations;
+      if (residual->best > g.log_likelihood) g = residual->best_grasp;
+    }
+  });
+  report.evaluations = evaluations + grasps.size();
+  report.candidates_out = grasps.size();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace poegrasp::optimisers

@@ -1,0 +1,56 @@
+#include "local_refinement.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace poegrasp::optimisers {
+
+LocalParameterisation::LocalParameterisation(const Hand& hand, const Grasp& start, const LocalBounds& b)
+    : hand_(hand), start_(start) {
+  for (int i = 0; i < 3; ++i) {
+    lower_.push_back(-b.position);
+    upper_.push_back(b.position);
+  }
+  for (int i = 0; i < 3; ++i) {
+    lower_.push_back(-b.rotation);
+    upper_.push_back(b.rotation);
+  }
+  const auto& joints = hand.description().joints;
+  for (int j = 0; j < static_cast<int>(joints.size()); ++j) {
+    if (!joints[static_cast<std::size_t>(j)].independent()) continue;
+    independent_.push_back(j);
+    lower_.push_back(joints[static_cast<std::size_t>(j)].lower);
+    upper_.push_back(joints[static_cast<std::size_t>(j)].upper);
+  }
+}
+
+std::vector<double> LocalParameterisation::start() const {
+  std::vector<double> x(lower_.size(), 0.0);
+  for (std::size_t k = 0; k < independent_.size(); ++k) {
+    const int j = independent_[k];
+    x[6 + k] = std::clamp(start_.joints[j], lower_[6 + k], upper_[6 + k]);
+  }
+  return x;
+}
+
+Grasp LocalParameterisation::apply(const double* x) const {
+  Grasp g = start_;
+  g.wrist.p = start_.wrist.p + Vec3(x[0], x[1], x[2]);
+  const Vec3 w(x[3], x[4], x[5]);
+  const double angle = w.norm();
+  const Quat dq = angle > 1e-12 ? Quat(Eigen::AngleAxisd(angle, w / angle)) : Quat::Identity();
+  g.wrist.q = (dq * start_.wrist.q).normalized();
+  Eigen::VectorXd q = start_.joints;
+  for (std::size_t k = 0; k < independent_.size(); ++k) q[independent_[k]] = x[6 + k];
+  g.joints = hand_.clampAndCouple(q);
+  return g;
+}
+
+double logLikelihoodOf(const Objective& objective, Grasp& g) {
+  std::vector<Grasp> one{g};
+  objective.evaluateLikelihood(one);
+  g = one[0];
+  return g.log_likelihood;
+}
+
+}  // namespace poegrasp::optimisers

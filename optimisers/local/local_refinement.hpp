@@ -1,0 +1,36 @@
+// Shared parameterisation of the local refinement optimisers (NLopt, Ceres): a grasp is moved by
+// x = (dp [3, m], rotation vector [3, rad], independent joints [rad]) around its start, with box
+// bounds; f(x) = log L^g (Eq. 23) of the moved grasp. Each candidate is refined independently
+// (in parallel), so results do not depend on the thread count.
+#pragma once
+#include <vector>
+
+#include "poegrasp/inference/objective.hpp"
+
+namespace poegrasp::optimisers {
+
+struct LocalBounds {
+  double position = 0.01;  ///< m, |dp| per axis
+  double rotation = 0.2;   ///< rad, per rotation-vector component
+};
+
+class LocalParameterisation {
+ public:
+  LocalParameterisation(const Hand& hand, const Grasp& start, const LocalBounds& bounds);
+  int size() const { return static_cast<int>(lower_.size()); }
+  const std::vector<double>& lower() const { return lower_; }
+  const std::vector<double>& upper() const { return upper_; }
+  std::vector<double> start() const;  ///< x of the starting grasp
+  Grasp apply(const double* x) const; ///< the grasp at x (joints clamped and coupled)
+
+ private:
+  const Hand& hand_;
+  Grasp start_;
+  std::vector<int> independent_;
+  std::vector<double> lower_, upper_;
+};
+
+/// log L (Eq. 23) of one grasp, through the objective's experts.
+double logLikelihoodOf(const Objective& objective, Grasp& g);
+
+}  // namespace poegrasp::optimisers

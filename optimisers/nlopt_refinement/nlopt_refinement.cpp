@@ -1,0 +1,118 @@
+#include "nlopt_refinement.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "poegrasp/core/error.hpp"
+
+namespace poegrasp::optimisers {
+
+void NloptRefinementOptions::validate() const {
+  if (algorithm != "bobyqa" && algorithm != "cobyla" && algorithm != "neldermead" && algorithm != "sbplx")
+    throw InputError("nlopt refinement 'algorithm': '" + algorithm + "' is not one of bobyqa, cobyla, neldermead, sbplx");
+  if (max_evaluations < 1 || max_evaluations > 1000000) throw InputError("nlopt refinement 'max_evaluations': must be in [1, 1e6]");
+  if (max_candidates < 0) throw InputError("nlopt refinement 'max_candidates': must be >= 0");
+  if (!(xtol > 0)) throw InputError("nlopt refinement 'xtol': must be > 0");
+}
+
+NloptRefinement::NloptRefinement(NloptRefinementOptions options) : options_(std::move(options)) { options_.validate(); }
+
+namespace {
+
+nlopt::algorithm algorithmOf(const std::string& name) {
+  if (name == "cobyla") return nlopt::LN_COBYLA;
+  if (name == "neldermead") return nlopt::LN_NELDERMEAD;
+  if (name == "sbplx") return nlopt::LN_SBPLX;
+  return nlopt::LN_BOBYQA;
+}
+
+struct CallbackData {
+  const Objective* objective = nullptr;
+  const LocalParameterisation* param = nullptr;
+  nlopt::opt* opt = nullptr;
+  std::size_t evaluations = 0;
+  double best = -1e300;
+  Grasp best_grasp;
+  std::exception_ptr error;
+};
+
+// NLopt's C callback: no exception may cross it; a failure stops the run and is rethrown after.
+double callback(unsigned n, const double* x, double* grad, void* data) {
+  (void)n;
+  (void)grad;  // derivative-free algorithms only
+  auto* d = static_cast<CallbackData*>(data);
+  try {
+    Grasp g = d->param->apply(x);
+    const double v = logLikelihoodOf(*d->objective, g);
+    ++d->evaluations;
+    if (v > d->best) {
+      d->best = v;
+      d->best_grasp = g;
+    }
+    return std::isfinite(v) ? v : -1e300;
+  } catch (...) {
+    d->error = std::current_exception();
+    d->opt->force_stop();
+    return -1e300;
+  }
+}
+
+}  // namespace
+
+OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vector<Grasp>& grasps, std::uint64_t) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  OptimiserReport report;
+  report.name = "nlopt_refinement";
+  report.candidates_in = grasps.size();
+  objective.evaluateLikelihood(grasps);
+  std::vector<std::size_t> order(grasps.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return grasps[a].log_likelihood > grasps[b].log_likelihood; });
+  if (options_.max_candidates > 0 && order.size() > static_cast<std::size_t>(options_.max_candidates))
+    order.resize(static_cast<std::size_t>(options_.max_candidates));
+  std::atomic<std::size_t> evaluations{0};
+  const Hand& hand = *objective.scene().hand;
+  objective.parallelFor(order.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      Grasp& g = grasps[order[k]];
+      LocalParameterisation param(hand, g, options_.bounds);
+      nlopt::opt opt(algorithmOf(options_.algorithm), static_cast<unsigned>(param.size()));
+      CallbackData data;
+      data.objective = &objective;
+      data.param = &param;
+      data.opt = &opt;
+      data.best = g.log_likelihood;
+      data.best_grasp = g;
+      opt.set_lower_bounds(param.lower());
+      opt.set_upper_bounds(param.upper());
+      opt.set_max_objective(&callback, &data);
+      opt.set_maxeval(options_.max_evaluations);
+      opt.set_xtol_rel(options_.xtol);
+      std::vector<double> x = param.start();
+      double value = 0.0;
+      try {
+        opt.optimize(x, value);
+      } catch (const nlopt::roundoff_limited&) {
+        // Converged as far as floating point allows: keep the best point seen.
+      } catch (const std::invalid_argument& err) {
+        throw InternalError(std::string("nlopt refinement: ") + err.what());
+      } catch (const nlopt::forced_stop&) {
+        // Only our callback forces a stop: its error is rethrown below.
+      }
+      if (data.error) std::rethrow_exception(data.error);
+      evaluations += data.evaluations;
+      if (data.best > g.log_likelihood) g = data.best_grasp;
+    }
+  });
+  report.evaluations = evaluations + grasps.size();
+  report.candidates_out = grasps.size();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace poegrasp::optimisers

@@ -1,0 +1,1 @@
+poegrasp_add_plugin(simulated_annealing SOURCES simulated_annealing.cpp plugin.cpp)

@@ -1,0 +1,1 @@
+poegrasp_add_plugin(grasp_planner SOURCES plugin.cpp)
