@@ -1,4 +1,7 @@
 // poegrasp teach: a demonstration without a robot (geometric closing against the mesh).
+#include <nlohmann/json.hpp>
+
+#include <iostream>
 #include <sstream>
 
 #include "command.hpp"
@@ -34,6 +37,7 @@ void setupTeach(CLI::App& root) {
   struct Args {
     std::string object_dir, procedural, pregrasp, preshape, type, out, hand, closing, approach_dir = "1,0,0";
     double yaw = 0, approach = 0.0;
+    bool json = false;
   };
   auto a = std::make_shared<Args>();
   c->add_option("--object", a->object_dir, "Object directory (mesh.stl)");
@@ -47,6 +51,7 @@ void setupTeach(CLI::App& root) {
   c->add_option("--type", a->type, "Grasp type name")->required();
   c->add_option("--hand", a->hand, "Hand URDF or hand.yaml (default: the DLR-HIT II)");
   c->add_option("--out", a->out, "Demonstration file to write (YAML)")->required();
+  c->add_flag("--json", a->json, "Print the outcome (touching links, penetration) as JSON on stdout");
   c->callback([a] {
     if (a->object_dir.empty() == a->procedural.empty()) throw InputError("teach: give exactly one of --object DIR or --procedural NAME");
     const auto hand = loadUrdfHand(a->hand.empty() ? defaultHandUrdfPath() : a->hand);
@@ -83,6 +88,15 @@ void setupTeach(CLI::App& root) {
     saveDemonstration(a->out, r.demo);
     std::string touching;
     for (const auto& l : r.touching) touching += (touching.empty() ? "" : ", ") + l;
+    if (a->json) {
+      nlohmann::json j;
+      j["touching"] = r.touching;
+      j["max_penetration_m"] = r.max_penetration;
+      j["approach_travel_m"] = r.approach_travel;
+      j["table_clearance_m"] = r.table_clearance;
+      j["out"] = a->out;
+      std::cout << j.dump() << "\n";
+    }
     log::info("approach " + std::to_string(r.approach_travel * 1000) + " mm; touching: " + (touching.empty() ? "none" : touching) +
               "; deepest penetration " + std::to_string(r.max_penetration * 1000) + " mm; wrote " + a->out);
   });

@@ -74,6 +74,9 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
     report.evaluations += proposals.size();
     const double scale = o.energy * t;
     for (std::size_t m = 0; m < grasps.size(); ++m) {
+      // A step through the table is never taken: the table is known, unlike the object's
+      // hidden side, and grasps through it are pruned at the end anyway (Sec. 5.2).
+      if (proposals[m].table_collision && !grasps[m].table_collision) continue;
       const double delta = proposals[m].log_likelihood - grasps[m].log_likelihood;
       Rng rng(step_seed ^ 0x5851F42D4C957F2DULL, grasps[m].id);
       if (delta >= 0 || rng.uniform() < std::exp(delta / scale)) grasps[m] = proposals[m];

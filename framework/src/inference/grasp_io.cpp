@@ -11,12 +11,12 @@ using nlohmann::json;
 
 namespace {
 json poseJson(const Pose& p) {
-  return {{"position", {p.p.x(), p.p.y(), p.p.z()}}, {"orientation_wxyz", {p.q.w(), p.q.x(), p.q.y(), p.q.z()}}};
+  return {{"position", {p.p.x(), p.p.y(), p.p.z()}}, {"quaternion_wxyz", {p.q.w(), p.q.x(), p.q.y(), p.q.z()}}};
 }
 Pose poseFrom(const json& j) {
   const auto p = j.at("position").get<std::vector<double>>();
-  const auto q = j.at("orientation_wxyz").get<std::vector<double>>();
-  if (p.size() != 3 || q.size() != 4) throw InputError("pose needs position[3] and orientation_wxyz[4]");
+  const auto q = j.at("quaternion_wxyz").get<std::vector<double>>();
+  if (p.size() != 3 || q.size() != 4) throw InputError("pose needs position[3] and quaternion_wxyz[4]");
   return Pose(Vec3(p[0], p[1], p[2]), Quat(q[0], q[1], q[2], q[3]).normalized());
 }
 json vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }

@@ -65,7 +65,7 @@ void Objective::parallelFor(std::size_t n, const std::function<void(std::size_t,
   if (error) std::rethrow_exception(error);
 }
 
-bool Objective::collidesWithTable(const std::vector<Pose>& link_poses) const {
+bool Objective::collidesWithTable(const Pose* link_poses) const {
   const HandDescription& d = scene_.hand->description();
   const double limit = scene_.table_height - options_.table_margin;
   for (int l = 0; l < d.numLinks(); ++l) {
@@ -131,12 +131,8 @@ void Objective::evaluate(std::vector<Grasp>& grasps, bool selection, bool refere
       for (std::size_t k = 0; k < n; ++k) {
         Grasp& g = grasps[i + k];
         g.log_likelihood = g.log_contact + g.log_configuration;  // Eq. 23
-        if (selection) {
-          g.table_collision = collidesWithTable(
-              std::vector<Pose>(poses.begin() + static_cast<std::ptrdiff_t>(k * links),
-                                poses.begin() + static_cast<std::ptrdiff_t>((k + 1) * links)));
-          g.log_normalised = normalised(g);
-        }
+        g.table_collision = collidesWithTable(poses.data() + k * links);
+        if (selection) g.log_normalised = normalised(g);
       }
       i = j;
     }

@@ -75,13 +75,19 @@ std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, st
       grasp.type = g;
       grasp.id = k;
       Rng rng(seed, k);
-      const std::size_t i = rng.index(dens.size());  // a link uniformly (Sec. 4.2)
-      grasp.seed_link = dens[i].link();
-      const Pose s = dens[i].sample(rng);
-      grasp.joints = hand.clampAndCouple(scene.model->types[static_cast<std::size_t>(g)].configuration.sample(rng));
-      hand.forwardKinematics(Pose::identity(), grasp.joints, poses);
-      // wrist o T_link = s  =>  wrist = s o T_link^-1
-      grasp.wrist = s * poses[static_cast<std::size_t>(grasp.seed_link)].inverse();
+      // The table is known (z = table_height): a seed through it is drawn again (up to 50
+      // times), so that the final list keeps Table 1's candidate counts off the table.
+      for (int attempt = 0; attempt < 50; ++attempt) {
+        const std::size_t i = rng.index(dens.size());  // a link uniformly (Sec. 4.2)
+        grasp.seed_link = dens[i].link();
+        const Pose s = dens[i].sample(rng);
+        grasp.joints = hand.clampAndCouple(scene.model->types[static_cast<std::size_t>(g)].configuration.sample(rng));
+        hand.forwardKinematics(Pose::identity(), grasp.joints, poses);
+        // wrist o T_link = s  =>  wrist = s o T_link^-1
+        grasp.wrist = s * poses[static_cast<std::size_t>(grasp.seed_link)].inverse();
+        hand.forwardKinematics(grasp.wrist, grasp.joints, poses);
+        if (!runner.collidesWithTable(poses.data())) break;
+      }
     }
   });
   return out;

@@ -58,13 +58,13 @@ struct Reader {
     }
   }
   Pose pose(const YAML::Node& n, const std::string& key) const {
-    onlyKeys(n, key, {"position", "orientation_wxyz"});
+    onlyKeys(n, key, {"position", "quaternion_wxyz"});
     const auto p = numbers(need(n, "position", key + ".position"), key + ".position", 3);
-    const auto q = numbers(need(n, "orientation_wxyz", key + ".orientation_wxyz"), key + ".orientation_wxyz", 4);
+    const auto q = numbers(need(n, "quaternion_wxyz", key + ".quaternion_wxyz"), key + ".quaternion_wxyz", 4);
     Quat quat(q[0], q[1], q[2], q[3]);
     const double norm = quat.norm();
     if (std::abs(norm - 1.0) > 1e-3)
-      fail(n["orientation_wxyz"], key + ".orientation_wxyz", "quaternion (w, x, y, z) is not unit (norm " + std::to_string(norm) + ")");
+      fail(n["quaternion_wxyz"], key + ".quaternion_wxyz", "quaternion (w, x, y, z) is not unit (norm " + std::to_string(norm) + ")");
     return Pose(Vec3(p[0], p[1], p[2]), quat.normalized());
   }
 };
@@ -125,7 +125,7 @@ Demonstration loadDemonstration(const std::string& path, int num_joints) {
 
 static void emitPose(YAML::Emitter& e, const Pose& p) {
   e << YAML::BeginMap << YAML::Key << "position" << YAML::Value << YAML::Flow << YAML::BeginSeq << p.p.x() << p.p.y()
-    << p.p.z() << YAML::EndSeq << YAML::Key << "orientation_wxyz" << YAML::Value << YAML::Flow << YAML::BeginSeq
+    << p.p.z() << YAML::EndSeq << YAML::Key << "quaternion_wxyz" << YAML::Value << YAML::Flow << YAML::BeginSeq
     << p.q.w() << p.q.x() << p.q.y() << p.q.z() << YAML::EndSeq << YAML::EndMap;
 }
 

@@ -70,15 +70,25 @@ TeachResult teachGrasp(const Hand& hand, const TriangleMesh& object, const Pose&
   const LinkSurfaceDistance dist(object, o.surface_spacing);
   const Eigen::VectorXd q0 = hand.clampAndCouple(preshape);
   std::vector<Pose> poses;
+  // The table is an obstacle like the object, but never a contact: it only limits motion.
+  auto tableGap = [&](const std::vector<Pose>& p, const std::set<int>* only) {
+    double m = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < d.numLinks(); ++l)
+      if (!only || only->count(l))
+        for (const auto& piece : d.links[static_cast<std::size_t>(l)].collision)
+          for (const Vec3& v : piece.vertices) m = std::min(m, p[static_cast<std::size_t>(l)].transform(v).z() - o.table_height);
+    return m;
+  };
   auto minDistance = [&](const std::vector<Pose>& p, const std::set<int>* only) {
     double m = std::numeric_limits<double>::infinity();
     for (int l = 0; l < d.numLinks(); ++l)
       if (!only || only->count(l)) m = std::min(m, dist.distance(d.links[static_cast<std::size_t>(l)], p[static_cast<std::size_t>(l)]));
+    if (o.table && tableGap(p, only) < 0.0) m = std::min(m, -1.0);  // below the table: blocked
     return m;
   };
   hand.forwardKinematics(pregrasp_wrist, q0, poses);
   if (minDistance(poses, nullptr) < -0.005)
-    throw InputError("teach: the hand penetrates the object by more than 5 mm at the pre-grasp; start farther away");
+    throw InputError("teach: the hand penetrates the object (or the table) by more than 5 mm at the pre-grasp; start farther away");
 
   // 1. Approach along the direction (in the hand frame) until a link touches.
   Pose wrist = pregrasp_wrist;
@@ -161,6 +171,7 @@ TeachResult teachGrasp(const Hand& hand, const TriangleMesh& object, const Pose&
     if (dist.distance(d.links[static_cast<std::size_t>(l)], poses[static_cast<std::size_t>(l)]) < o.contact_distance)
       result.touching.push_back(d.links[static_cast<std::size_t>(l)].name);
   result.max_penetration = dist.penetration(hand, poses);
+  result.table_clearance = tableGap(poses, nullptr);
   // 3. Waypoints from the pre-grasp to the grasp (wrist and joints interpolated together).
   for (int k = 0; k < o.waypoints; ++k) {
     const double t = static_cast<double>(k) / (o.waypoints - 1);

@@ -1,5 +1,6 @@
 // Geometric measures on triangle meshes and a small exact convex hull for decomposition pieces.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>

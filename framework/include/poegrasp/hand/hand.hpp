@@ -35,6 +35,9 @@ struct HandLink {
   int parent_link = -1;
   Pose fixed_offset;      ///< parent link -> this link when attached by a fixed joint (parent_joint == -1)
   std::vector<ConvexPolytope> collision;  ///< convex pieces in the link frame; empty: a frame only
+  /// True if the link gets a contact model (Eq. 11); always false without geometry. Links with
+  /// geometry but contact == false still take part in collision checks.
+  bool contact = false;
   bool hasGeometry() const { return !collision.empty(); }
 };
 
@@ -54,6 +57,9 @@ struct HandDescription {
   int numLinks() const { return static_cast<int>(links.size()); }
   int linkIndex(const std::string& name) const;   ///< -1 if absent
   int jointIndex(const std::string& name) const;  ///< -1 if absent
+  int frameIndex(const std::string& name) const;  ///< -1 if absent
+  Eigen::VectorXd lowerLimits() const;
+  Eigen::VectorXd upperLimits() const;
 };
 
 class Hand : public Component {
@@ -74,7 +80,8 @@ class Hand : public Component {
   /// coupled joints too). Idempotent.
   virtual Eigen::VectorXd clampAndCouple(const Eigen::VectorXd& q) const = 0;
 
-  /// World pose of a named frame (HandFrame) given the link poses.
+  /// World pose of a named frame (HandFrame) given the link poses (InputError if the index is out
+  /// of range or link_poses has the wrong size).
   Pose framePose(const std::vector<Pose>& link_poses, int frame_index) const;
 };
 

@@ -29,7 +29,8 @@ class Objective {
   const PlanningScene& scene() const { return scene_; }
   const ObjectiveOptions& options() const { return options_; }
 
-  /// Fills log_contact, log_configuration and log_likelihood (Eq. 23) of every grasp.
+  /// Fills log_contact, log_configuration and log_likelihood (Eq. 23) and table_collision of
+  /// every grasp.
   void evaluateLikelihood(std::vector<Grasp>& grasps) const;
   /// Also fills log_collision, table_collision and log_normalised (Eq. 26, with W of Eq. 24-25).
   void evaluateSelection(std::vector<Grasp>& grasps) const;
@@ -38,8 +39,8 @@ class Objective {
 
   /// log ||L^g|| from the terms already in g (Eq. 26 or the additive option).
   double normalised(const Grasp& g) const;
-  /// True if any link vertex is below the table.
-  bool collidesWithTable(const std::vector<Pose>& link_poses) const;
+  /// True if any link vertex is below the table (link_poses: numLinks poses of one candidate).
+  bool collidesWithTable(const Pose* link_poses) const;
 
   /// Runs f(begin, end) over [0, n) on the configured number of threads, in fixed blocks so the
   /// split does not depend on timing (results never depend on the thread count).

@@ -23,6 +23,8 @@ struct TeachOptions {
   std::vector<std::string> closing_joints;
   int waypoints = 5;                ///< recorded from pre-grasp to grasp (the paper records five), [2, 100]
   double surface_spacing = 0.0015;  ///< m: object surface sample spacing for distances, (0, 0.01]
+  bool table = true;                ///< links must also stay above the table plane z = table_height
+  double table_height = 0.0;        ///< m
   void validate() const;
 };
 
@@ -30,6 +32,7 @@ struct TeachResult {
   Demonstration demo;                  ///< path filled; grasp_type/object fields left to the caller
   std::vector<std::string> touching;   ///< links within contact_distance at the grasp
   double max_penetration = 0.0;        ///< m, deepest link penetration into the mesh at the grasp
+  double table_clearance = 0.0;        ///< m, lowest link vertex above the table at the grasp
   double approach_travel = 0.0;        ///< m the wrist moved
 };
 
