@@ -1,0 +1,2 @@
+poegrasp_add_test(test_learning SOURCES test_contact_model.cpp test_configuration_model.cpp test_files.cpp)
+poegrasp_add_test(test_demonstrations SOURCES test_demonstrations.cpp)
