@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <limits>
 
 #include "poegrasp/core/error.hpp"
 
@@ -40,43 +40,76 @@ std::vector<std::vector<Vec3>> linkTestPoints(const HandDescription& d) {
 // Depth of x behind the tangent plane of feature f (> 0 inside).
 inline double depthBehind(const SurfaceFeature& f, const Vec3& n, const Vec3& x) { return (f.p - x).dot(n); }
 
+// A dense uniform grid (cell = search radius) in CSR form over the features' bounding box: a
+// query scans the 3 x 3 x 3 cells around it clipped to the box, with no hashing. Ties on the
+// distance go to the smaller index, exactly as the brute-force reference does.
 class Grid {
  public:
-  Grid(const std::vector<SurfaceFeature>& f, double cell) : f_(f), inv_(1.0 / cell) {
-    for (std::size_t i = 0; i < f.size(); ++i) cells_[key(f[i].p)].push_back(static_cast<std::uint32_t>(i));
+  Grid(const std::vector<SurfaceFeature>& f, double cell) : inv_(1.0 / cell) {
+    lo_ = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -lo_;
+    for (const auto& x : f) {
+      lo_ = lo_.cwiseMin(x.p);
+      hi = hi.cwiseMax(x.p);
+    }
+    if (f.empty()) lo_ = hi = Vec3::Zero();
+    for (int a = 0; a < 3; ++a) n_[a] = std::max<long>(1, static_cast<long>(std::floor((hi[a] - lo_[a]) * inv_)) + 1);
+    const std::size_t cells = static_cast<std::size_t>(n_[0] * n_[1] * n_[2]);
+    start_.assign(cells + 1, 0);
+    std::vector<std::size_t> of(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      of[i] = index(clampCell(f[i].p, 0), clampCell(f[i].p, 1), clampCell(f[i].p, 2));
+      ++start_[of[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    ids_.resize(f.size());
+    pts_.resize(f.size());
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < f.size(); ++i) {  // ascending ids within each cell
+      const std::uint32_t at = fill[of[i]]++;
+      ids_[at] = static_cast<std::uint32_t>(i);
+      pts_[at] = f[i].p;
+    }
   }
-  // Nearest feature within r of x; -1 if none.
+  // Nearest feature within r (r <= cell) of x; -1 if none.
   long nearest(const Vec3& x, double r) const {
-    const long cx = cell(x.x()), cy = cell(x.y()), cz = cell(x.z());
-    const long reach = static_cast<long>(std::ceil(r * inv_));
+    long c0[3], c1[3];
+    for (int a = 0; a < 3; ++a) {
+      const double cf = std::floor((x[a] - lo_[a]) * inv_);
+      if (!(cf >= -2.0 && cf <= static_cast<double>(n_[a]) + 1.0)) return -1;  // far outside (or NaN)
+      const long c = static_cast<long>(cf);
+      c0[a] = std::max(0L, c - 1);
+      c1[a] = std::min(n_[a] - 1, c + 1);
+      if (c0[a] > c1[a]) return -1;  // more than one cell outside the box: nothing within r
+    }
     double best = r * r;
     long arg = -1;
-    for (long i = cx - reach; i <= cx + reach; ++i)
-      for (long j = cy - reach; j <= cy + reach; ++j)
-        for (long k = cz - reach; k <= cz + reach; ++k) {
-          auto it = cells_.find(pack(i, j, k));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t id : it->second) {
-            const double d2 = (f_[id].p - x).squaredNorm();
-            if (d2 < best || (d2 == best && static_cast<long>(id) < arg)) {
-              best = d2;
-              arg = id;
-            }
+    for (long i = c0[0]; i <= c1[0]; ++i)
+      for (long j = c0[1]; j <= c1[1]; ++j) {
+        const std::size_t row = index(i, j, 0);
+        const std::uint32_t b = start_[row + static_cast<std::size_t>(c0[2])], e = start_[row + static_cast<std::size_t>(c1[2]) + 1];
+        for (std::uint32_t k = b; k < e; ++k) {
+          const double d2 = (pts_[k] - x).squaredNorm();
+          const long id = ids_[k];
+          if (d2 < best || (d2 == best && id < arg)) {
+            best = d2;
+            arg = id;
           }
         }
+      }
     return arg;
   }
 
  private:
-  long cell(double v) const { return static_cast<long>(std::floor(v * inv_)); }
-  static std::uint64_t pack(long i, long j, long k) {
-    return (static_cast<std::uint64_t>(i & 0x1FFFFF) << 42) | (static_cast<std::uint64_t>(j & 0x1FFFFF) << 21) |
-           static_cast<std::uint64_t>(k & 0x1FFFFF);
+  long clampCell(const Vec3& p, int a) const {
+    return std::clamp(static_cast<long>(std::floor((p[a] - lo_[a]) * inv_)), 0L, n_[a] - 1);
   }
-  std::uint64_t key(const Vec3& p) const { return pack(cell(p.x()), cell(p.y()), cell(p.z())); }
-  const std::vector<SurfaceFeature>& f_;
+  std::size_t index(long i, long j, long k) const { return static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k); }
   double inv_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  Vec3 lo_;
+  long n_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_, ids_;
+  std::vector<Vec3> pts_;
 };
 
 class PreparedCollision : public PreparedExpert {

@@ -10,6 +10,11 @@ class PreparedConfiguration : public PreparedExpert {
     const ConfigurationModel& c = scene_.model->types[static_cast<std::size_t>(b.type)].configuration;
     for (std::size_t k = 0; k < b.size; ++k) out[k] = c.logDensity(b.grasps[k].joints);
   }
+  /// Every kernel, exact (ConfigurationModel::logDensityReference).
+  void evaluateReference(const ExpertBatch& b, double* out) const override {
+    const ConfigurationModel& c = scene_.model->types[static_cast<std::size_t>(b.type)].configuration;
+    for (std::size_t k = 0; k < b.size; ++k) out[k] = c.logDensityReference(b.grasps[k].joints);
+  }
 
  private:
   const PlanningScene& scene_;

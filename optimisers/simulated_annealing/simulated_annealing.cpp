@@ -56,7 +56,9 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
     const double t = o.steps == 1 ? o.t_first : o.t_first + (o.t_last - o.t_first) * (k - 1) / (o.steps - 1);
     // Proposals (reference-parameters.md, the original's): each candidate draws from its own
     // stream for this step, so the result does not depend on the thread count.
-    proposals = grasps;
+    // Element-wise copy into the same-sized buffers: no allocation after the first step.
+    proposals.resize(grasps.size());
+    std::copy(grasps.begin(), grasps.end(), proposals.begin());
     const std::uint64_t step_seed = seed ^ (0xA24BAED4963EE407ULL * static_cast<std::uint64_t>(k));
     objective.parallelFor(proposals.size(), [&](std::size_t b, std::size_t e) {
       for (std::size_t m = b; m < e; ++m) {
@@ -65,9 +67,10 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
         const double step = std::abs(rng.normal(0.0, o.position_step * t));
         g.wrist.p += rng.unitVector() * step;
         g.wrist.q = sampleVmf(rng, g.wrist.q, o.orientation_kappa / (t * t));
-        Eigen::VectorXd q = g.joints;
-        for (int j = 0; j < q.size(); ++j) q[j] += rng.normal(0.0, o.joint_step * t);
-        g.joints = hand.clampAndCouple(q);
+        for (Eigen::Index j = 0; j < g.joints.size(); ++j) g.joints[j] += rng.normal(0.0, o.joint_step * t);
+        // Hand::clampAndCouple returns a new vector (one allocation per proposal, the only one
+        // left in the loop; an in-place overload on Hand would remove it).
+        g.joints = hand.clampAndCouple(g.joints);
       }
     });
     objective.evaluateLikelihood(proposals);
@@ -79,7 +82,7 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
       if (proposals[m].table_collision && !grasps[m].table_collision) continue;
       const double delta = proposals[m].log_likelihood - grasps[m].log_likelihood;
       Rng rng(step_seed ^ 0x5851F42D4C957F2DULL, grasps[m].id);
-      if (delta >= 0 || rng.uniform() < std::exp(delta / scale)) grasps[m] = proposals[m];
+      if (delta >= 0 || rng.uniform() < std::exp(delta / scale)) std::swap(grasps[m], proposals[m]);
     }
     if (k % 50 == 0 || k == o.steps) log::progress("simulated annealing", static_cast<std::size_t>(k), static_cast<std::size_t>(o.steps));
   }

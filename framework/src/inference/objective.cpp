@@ -94,20 +94,25 @@ void Objective::evaluate(std::vector<Grasp>& grasps, bool selection, bool refere
   // Group by type: experts evaluate batches of one type. Candidates of one type are contiguous
   // in practice, so runs are found in one pass.
   parallelFor(grasps.size(), [&](std::size_t begin, std::size_t end) {
+    // Scratch per block (a block is >= 32 candidates): no allocation per candidate, and no
+    // thread-local state outliving the plugins.
     std::vector<Pose> poses, one;
     std::vector<double> values;
+    poses.reserve((end - begin) * links);
+    one.reserve(links);
+    values.reserve(end - begin);
     std::size_t i = begin;
     while (i < end) {
       std::size_t j = i;
       while (j < end && grasps[j].type == grasps[i].type) ++j;
       const std::size_t n = j - i;
-      poses.resize(n * links);
+      if (poses.size() < n * links) poses.resize(n * links);
       for (std::size_t k = 0; k < n; ++k) {
         hand.forwardKinematics(grasps[i + k].wrist, grasps[i + k].joints, one);
         std::copy(one.begin(), one.end(), poses.begin() + static_cast<std::ptrdiff_t>(k * links));
       }
       ExpertBatch batch{grasps[i].type, &grasps[i], n, poses.data()};
-      values.resize(n);
+      if (values.size() < n) values.resize(n);
       for (std::size_t k = 0; k < n; ++k) {
         grasps[i + k].log_contact = 0.0;
         grasps[i + k].log_configuration = 0.0;

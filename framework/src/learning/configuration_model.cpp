@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/math/kernels.hpp"
@@ -29,9 +30,120 @@ ConfigurationModel::ConfigurationModel(std::vector<Eigen::VectorXd> kernels, std
     acc += weights_[i];
     cumulative_[i] = acc;
   }
+  buildIndex();
+}
+
+void ConfigurationModel::buildIndex() {
+  const std::size_t d = static_cast<std::size_t>(dimension()), n = kernels_.size();
+  for (const auto& k : kernels_)
+    if (static_cast<std::size_t>(k.size()) != d) throw InputError("configuration model: kernel and grasp dimensions differ");
+  flat_.resize(n * d);
+  log_w_.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i < d; ++i) flat_[j * d + i] = kernels_[j][static_cast<Eigen::Index>(i)];
+    log_w_[j] = std::log(weights_[j]);  // -inf for a zero weight: never the best, never summed
+  }
+  inv2s2_ = 0.5 / (sigma_ * sigma_);
+  log_norm_ = -static_cast<double>(d) * (std::log(sigma_) + 0.5 * std::log(2.0 * M_PI));
+  balls_.clear();
+  centres_.clear();
+  if (n > 0) buildBall(0, static_cast<std::uint32_t>(n));
+}
+
+int ConfigurationModel::buildBall(std::uint32_t begin, std::uint32_t end) {
+  // Runs of consecutive kernels: the learned kernels are ordered along gamma (Eq. 14), so a run
+  // is a compact segment and its bounding ball is tight. Any order stays correct, only slower.
+  const std::size_t d = static_cast<std::size_t>(dimension());
+  const int id = static_cast<int>(balls_.size());
+  balls_.push_back(Ball{});
+  Ball b;
+  b.begin = begin;
+  b.end = end;
+  b.centre = static_cast<std::uint32_t>(centres_.size());
+  centres_.resize(centres_.size() + d, 0.0);
+  double* c = centres_.data() + b.centre;
+  b.max_log_w = -std::numeric_limits<double>::infinity();
+  for (std::uint32_t j = begin; j < end; ++j) {
+    for (std::size_t i = 0; i < d; ++i) c[i] += flat_[j * d + i];
+    b.max_log_w = std::max(b.max_log_w, log_w_[j]);
+  }
+  for (std::size_t i = 0; i < d; ++i) c[i] /= (end - begin);
+  double r2 = 0.0;
+  for (std::uint32_t j = begin; j < end; ++j) {
+    double s = 0.0;
+    for (std::size_t i = 0; i < d; ++i) s += (flat_[j * d + i] - c[i]) * (flat_[j * d + i] - c[i]);
+    r2 = std::max(r2, s);
+  }
+  // Rounding margin: the bound must never exclude a kernel the exact distance would keep.
+  b.radius = std::sqrt(r2) * (1.0 + 1e-12) + 1e-15;
+  if (end - begin > kLeaf) {
+    const std::uint32_t mid = begin + (end - begin) / 2;
+    b.left = buildBall(begin, mid);
+    b.right = buildBall(mid, end);
+  }
+  balls_[static_cast<std::size_t>(id)] = b;
+  return id;
 }
 
 double ConfigurationModel::logDensity(const Eigen::VectorXd& q) const {
+  if (q.size() != dimension()) throw InputError("configuration model: joint vector has the wrong size");
+  return logDensity(q.data());
+}
+
+double ConfigurationModel::logDensity(const double* q) const {
+  if (balls_.empty()) return -std::numeric_limits<double>::infinity();
+  const std::size_t d = static_cast<std::size_t>(dimension());
+  // Branch and bound: best = the largest term seen; sum = sum of exp(term - best).
+  double best = -std::numeric_limits<double>::infinity(), sum = 0.0;
+  struct Item {
+    std::int32_t node;
+    double bound;  // upper bound of any term in the node
+  };
+  Item stack[64];
+  int top = 0;
+  auto bound = [&](const Ball& b) {
+    const double* c = centres_.data() + b.centre;
+    double s = 0.0;
+    for (std::size_t i = 0; i < d; ++i) s += (q[i] - c[i]) * (q[i] - c[i]);
+    const double gap = std::max(0.0, std::sqrt(s) - b.radius);
+    return b.max_log_w - gap * gap * inv2s2_;
+  };
+  stack[top++] = Item{0, bound(balls_[0])};
+  while (top > 0) {
+    const Item it = stack[--top];
+    if (it.bound < best - kPruneLog) continue;
+    const Ball& b = balls_[static_cast<std::size_t>(it.node)];
+    if (b.left < 0) {
+      for (std::uint32_t j = b.begin; j < b.end; ++j) {
+        const double* k = flat_.data() + static_cast<std::size_t>(j) * d;
+        double s = 0.0;
+        for (std::size_t i = 0; i < d; ++i) s += (q[i] - k[i]) * (q[i] - k[i]);
+        const double t = log_w_[j] - s * inv2s2_;
+        if (t > best) {
+          sum = sum * std::exp(best - t) + 1.0;
+          best = t;
+        } else if (t >= best - kPruneLog) {
+          sum += std::exp(t - best);
+        }
+      }
+      continue;
+    }
+    const double bl = bound(balls_[static_cast<std::size_t>(b.left)]);
+    const double br = bound(balls_[static_cast<std::size_t>(b.right)]);
+    // Push the more promising child last so it is expanded first.
+    if (bl > br) {
+      stack[top++] = Item{b.right, br};
+      stack[top++] = Item{b.left, bl};
+    } else {
+      stack[top++] = Item{b.left, bl};
+      stack[top++] = Item{b.right, br};
+    }
+  }
+  if (!(sum > 0)) return -std::numeric_limits<double>::infinity();
+  return log_norm_ + best + std::log(sum);
+}
+
+double ConfigurationModel::logDensityReference(const Eigen::VectorXd& q) const {
   const int d = dimension();
   std::vector<double> terms(kernels_.size());
   for (std::size_t j = 0; j < kernels_.size(); ++j)

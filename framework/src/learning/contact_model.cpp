@@ -26,6 +26,19 @@ ContactModel::ContactModel(int link, std::string link_name, std::vector<ContactK
   for (const auto& k : kernels_) weight_sum_ += k.weight;
   if (weight_sum_ > 0)
     for (auto& k : kernels_) k.weight /= weight_sum_;
+  prepare();
+}
+
+void ContactModel::prepare() {
+  const std::size_t n = kernels_.size();
+  r0_.resize(n);
+  r1_.resize(n);
+  log_w_.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    r0_[j] = kernels_[j].r[0];
+    r1_[j] = kernels_[j].r[1];
+    log_w_[j] = std::log(kernels_[j].weight);
+  }
 }
 
 ContactModel ContactModel::fromNormalised(int link, std::string link_name, std::vector<ContactKernel> kernels,
@@ -36,6 +49,7 @@ ContactModel ContactModel::fromNormalised(int link, std::string link_name, std::
   m.kernels_ = std::move(kernels);
   m.bw_ = bw;
   m.weight_sum_ = weight_sum;
+  m.prepare();
   return m;
 }
 
@@ -46,7 +60,37 @@ double ContactModel::logDensity(const Pose& u, const Eigen::Vector2d& r) const {
   return logSumExp(terms.data(), terms.size());
 }
 
+namespace {
+// The term t_j = log w_j + log N_2(r | r_j, s), with the log weights precomputed (no log per
+// kernel); loops over j are branch-free and vectorise. No scratch storage: the terms are
+// recomputed in each pass (cheaper than an allocation, and no thread-local state).
+struct Terms {
+  const double *r0, *r1, *log_w;
+  double a0, a1, c, x0, x1;
+  double operator()(std::size_t j) const {
+    const double d0 = x0 - r0[j], d1 = x1 - r1[j];
+    return log_w[j] + c - (a0 * d0 * d0 + a1 * d1 * d1);
+  }
+};
+Terms makeTerms(const std::vector<double>& r0, const std::vector<double>& r1, const std::vector<double>& log_w,
+                const Eigen::Vector2d& r, const Eigen::Vector2d& s) {
+  return Terms{r0.data(), r1.data(), log_w.data(), 0.5 / (s[0] * s[0]), 0.5 / (s[1] * s[1]),
+               -std::log(s[0]) - std::log(s[1]) - std::log(2.0 * M_PI), r[0], r[1]};
+}
+}  // namespace
+
 double ContactModel::logMarginal(const Eigen::Vector2d& r) const {
+  const std::size_t n = kernels_.size();
+  const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r);
+  double mx = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));
+  if (!std::isfinite(mx)) return -std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (std::size_t j = 0; j < n; ++j) sum += std::exp(t(j) - mx);
+  return mx + std::log(sum);
+}
+
+double ContactModel::logMarginalReference(const Eigen::Vector2d& r) const {
   std::vector<double> terms(kernels_.size());
   for (std::size_t j = 0; j < kernels_.size(); ++j)
     terms[j] = std::log(kernels_[j].weight) + logGaussianDiag2(r, kernels_[j].r, bw_.sigma_r);
@@ -59,6 +103,30 @@ double ContactModel::logConditional(const Pose& u, const Eigen::Vector2d& r) con
 
 bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale) const {
   // Eq. 7: the conditional is a mixture over kernels with weights w_j N_2(r | r_j) / M(r).
+  const std::size_t n = kernels_.size();
+  if (n == 0) return false;
+  const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale);
+  double mx = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));
+  if (!std::isfinite(mx)) return false;
+  double sum = 0.0;
+  for (std::size_t j = 0; j < n; ++j) sum += std::exp(t(j) - mx);
+  const double x = rng.uniform() * sum;
+  double acc = 0.0;
+  std::size_t pick = n - 1;
+  for (std::size_t j = 0; j < n; ++j) {
+    acc += std::exp(t(j) - mx);
+    if (x < acc) {
+      pick = j;
+      break;
+    }
+  }
+  const ContactKernel& k = kernels_[pick];
+  u = Pose(sampleGaussian3(rng, k.u.p, bw_.sigma_p), sampleVmf(rng, k.u.q, bw_.kappa_q));
+  return true;
+}
+
+bool ContactModel::sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale) const {
   const Eigen::Vector2d sr = bw_.sigma_r * bandwidth_scale;
   std::vector<double> logw(kernels_.size());
   for (std::size_t j = 0; j < kernels_.size(); ++j)

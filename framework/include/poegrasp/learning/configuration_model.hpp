@@ -3,6 +3,7 @@
 // grasp (Eq. 14-16).
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "poegrasp/hand/hand.hpp"
@@ -28,7 +29,17 @@ class ConfigurationModel {
                      Eigen::VectorXd grasp, bool normalised = false);
 
   /// log C(h_c), Eq. 16, normalised (weights sum to 1, Gaussian normalised in D dimensions).
+  /// Fast path: a ball tree over runs of consecutive kernels (they lie on the curve of Eq. 14,
+  /// so a run is a short segment) skips every run whose best possible term is more than
+  /// kPruneLog below the best term found; the skipped mass is below K_C e^-kPruneLog of the
+  /// value, so it equals logDensityReference() within K_C e^-25 (< 1e-7 for K_C <= 1e4) absolute.
+  /// No allocation.
   double logDensity(const Eigen::VectorXd& q) const;
+  /// Same on a raw joint array of dimension() entries.
+  double logDensity(const double* q) const;
+  /// The brute-force reference: every kernel, exact log-sum-exp (the original loop).
+  double logDensityReference(const Eigen::VectorXd& q) const;
+  static constexpr double kPruneLog = 25.0;
   /// h_c ~ C: a kernel by weight plus N(0, sigma^2) per joint; the caller clamps and couples.
   Eigen::VectorXd sample(Rng& rng) const;
 
@@ -44,6 +55,19 @@ class ConfigurationModel {
   std::vector<double> cumulative_;
   double sigma_ = 0.015708;
   Eigen::VectorXd grasp_;
+  // Fast path: kernels flattened row-major (K_C x D), log weights, and a ball tree.
+  struct Ball {
+    std::uint32_t begin, end;
+    std::int32_t left = -1, right = -1;
+    double radius = 0.0, max_log_w = 0.0;
+    std::uint32_t centre = 0;  // offset into centres_
+  };
+  void buildIndex();
+  int buildBall(std::uint32_t begin, std::uint32_t end);
+  std::vector<double> flat_, log_w_, centres_;
+  std::vector<Ball> balls_;
+  double inv2s2_ = 0.0, log_norm_ = 0.0;
+  static constexpr std::uint32_t kLeaf = 8;
 };
 
 /// Eq. 14-16: h(gamma) = (1 - gamma) h_g + gamma h_t for gamma in [-beta, beta], each clamped

@@ -55,15 +55,24 @@ class ContactModel {
 
   /// log M_i(u, r), normalised (weights sum to 1).
   double logDensity(const Pose& u, const Eigen::Vector2d& r) const;
-  /// log M_i(r) = log sum_j w_j N_2(r | r_j, sigma_r) (Eq. 6).
+  /// log M_i(r) = log sum_j w_j N_2(r | r_j, sigma_r) (Eq. 6). Fast path: precomputed log
+  /// weights in a flat layout, no allocation; equals logMarginalReference() within 1e-12 relative.
   double logMarginal(const Eigen::Vector2d& r) const;
+  /// The brute-force reference of logMarginal (per-kernel logs, a temporary vector).
+  double logMarginalReference(const Eigen::Vector2d& r) const;
   /// log M_i(u | r) = log M_i(u, r) - log M_i(r) (Eq. 7).
   double logConditional(const Pose& u, const Eigen::Vector2d& r) const;
   /// A sample u ~ M_i(u | r): a kernel drawn with probability proportional to w_j N_2(r | r_j),
   /// then its pose perturbed by the kernel. Returns false if r matches no kernel (all weights 0).
+  /// Same draws as sampleConditionalReference() (one uniform, then the kernel perturbation); the
+  /// pick can differ only where the uniform falls within rounding (~1e-15) of a cumulative weight.
   bool sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0) const;
+  bool sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0) const;
 
  private:
+  void prepare();  // builds the flat arrays of the fast paths
+  // Fast-path layout: curvatures and log weights as separate arrays (vectorisable loops).
+  std::vector<double> r0_, r1_, log_w_;
   int link_ = -1;
   std::string link_name_;
   std::vector<ContactKernel> kernels_;  // weights normalised to sum 1

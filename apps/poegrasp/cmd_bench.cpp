@@ -1,0 +1,202 @@
+// poegrasp bench: the performance benchmark of issue 7 (docs/performance.md). On fixed inputs
+// (the five shipped demonstrations, learned in-process, and a seeded 1- or 7-view scan of the YCB
+// mug) it times the query densities and the optimisation of a preset, counts evaluations of
+// Eq. 23, reports peak memory, and runs the brute-force reference evaluator on a sample of the
+// same kind of evaluations (speed ratio, largest difference, top-10 ranking). --sweep prints the
+// time per evaluation over candidates x K_Q.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "plugin_host_cli.hpp"
+#include "poegrasp/camera/depth_camera.hpp"
+#include "poegrasp/core/error.hpp"
+#include "poegrasp/core/log.hpp"
+#include "poegrasp/features/surface_features.hpp"
+#include "poegrasp/inference/plan_session.hpp"
+#include "poegrasp/learning/grasp_model.hpp"
+#include "poegrasp/learning/learner.hpp"
+#include "poegrasp/objects/object_model.hpp"
+
+namespace poegrasp::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double peakMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is KiB on Linux
+}
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+struct BenchArgs {
+  std::string preset = "one-view", object, model;
+  bool json = false, sweep = false;
+  int threads = 2, runs = 1, reference_sample = 1000;
+  std::uint64_t seed = 1;
+  std::vector<std::string> overrides;
+};
+
+// The reference comparison: the same seeded candidates evaluated by the fast experts and by
+// every expert's brute-force reference (Objective::evaluateSelectionReference).
+nlohmann::json referenceCheck(const Planner& planner, const PlanningScene& scene, int n, std::uint64_t seed) {
+  const Objective objective(scene, planner.experts(), planner.options().objective);
+  std::vector<Grasp> fast = planner.seedGrasps(scene, n, seed);
+  std::vector<Grasp> ref = fast;
+  auto t = Clock::now();
+  objective.evaluateSelection(fast);
+  const double tf = since(t);
+  t = Clock::now();
+  objective.evaluateSelectionReference(ref);
+  const double tr = since(t);
+  double max_rel = 0.0, max_abs = 0.0;
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    const double a = fast[i].log_normalised, b = ref[i].log_normalised;
+    max_abs = std::max(max_abs, std::abs(a - b));
+    max_rel = std::max(max_rel, std::abs(a - b) / std::max(1.0, std::abs(b)));
+  }
+  auto rank = [](std::vector<Grasp> g) {
+    std::stable_sort(g.begin(), g.end(), [](const Grasp& a, const Grasp& b) {
+      return a.log_normalised != b.log_normalised ? a.log_normalised > b.log_normalised : a.id < b.id;
+    });
+    std::vector<std::uint64_t> ids;
+    for (std::size_t i = 0; i < std::min<std::size_t>(10, g.size()); ++i) ids.push_back(g[i].id);
+    return ids;
+  };
+  const std::size_t m = fast.size();
+  return {{"candidates", m},
+          {"fast_us_per_eval", 1e6 * tf / static_cast<double>(m)},
+          {"reference_us_per_eval", 1e6 * tr / static_cast<double>(m)},
+          {"speed_ratio", tr / std::max(1e-12, tf)},
+          {"max_abs_diff", max_abs},
+          {"max_rel_diff", max_rel},
+          {"same_top10", rank(fast) == rank(ref)}};
+}
+
+void setupBench(CLI::App& root) {
+  auto* c = root.add_subcommand("bench", "Performance benchmark of planning (docs/performance.md)");
+  auto a = std::make_shared<BenchArgs>();
+  c->add_option("--preset", a->preset, "Preset: one-view or seven-views");
+  c->add_option("--object", a->object, "Object directory (default: the shared YCB 025_mug)");
+  c->add_option("--model", a->model, "Model file (default: learn the five shipped demonstrations)");
+  c->add_option("--set", a->overrides, "Override a parameter: NAME.params.KEY=VALUE (repeatable)");
+  c->add_option("--threads", a->threads, "Worker threads")->check(CLI::Range(1, 256));
+  c->add_option("--runs", a->runs, "Timed planning runs (the median is reported)")->check(CLI::Range(1, 100));
+  c->add_option("--reference-sample", a->reference_sample, "Candidates checked against the reference")
+      ->check(CLI::Range(10, 1000000));
+  c->add_option("--seed", a->seed, "Random seed");
+  c->add_flag("--json", a->json, "Print one JSON object instead of text");
+  c->add_flag("--sweep", a->sweep, "Time per evaluation over candidates x K_Q (no planning run)");
+  c->callback([a] {
+    const PluginHost host = makePluginHost();
+    PlanRequest r;
+    r.preset = a->preset;
+    r.overrides = a->overrides;
+    r.threads = a->threads;
+    r.seed = a->seed;
+    const PlanSetup setup = setupPlanner(r, host);
+    const Planner& planner = *setup.planner;
+    // Fixed inputs.
+    std::shared_ptr<const ModelFile> model;
+    if (!a->model.empty()) {
+      model = std::make_shared<const ModelFile>(loadModel(a->model));
+    } else {
+      std::vector<Demonstration> demos;
+      for (const auto& p : shippedDemonstrationPaths())
+        demos.push_back(loadDemonstration(p, planner.hand().description().numJoints()));
+      model = std::make_shared<const ModelFile>(learnModel(planner.hand(), demos, LearningOptions{}, FeatureOptions{}));
+    }
+    checkModelHand(*model, planner.hand(), a->model.empty() ? "shipped" : a->model);
+    const std::string object = a->object.empty() ? std::string(POEGRASP_SOURCE_DIR) + "/../shared/data/objects/ycb/025_mug" : a->object;
+    ScanOptions so;
+    so.views = a->preset == "seven-views" ? 7 : 1;
+    const ScanResult scan = scanMesh(loadObjectDir(object).mesh, 0.0, so, a->seed);
+    const FeatureCloud features = computeFeatures(scan.cloud, r.features, a->seed);
+    nlohmann::json out;
+    out["preset"] = a->preset;
+    out["object"] = object;
+    out["threads"] = a->threads;
+    out["features"] = features.size();
+    if (a->sweep) {
+      // Time per evaluation of Eq. 23 (FK + contact + configuration experts) over candidates x
+      // K_Q, the planner's other options unchanged.
+      nlohmann::json rows = nlohmann::json::array();
+      for (int kq : {500, 1000, 2000, 5000, 10000, 20000}) {
+        PlannerOptions po = planner.options();
+        po.query.num_kernels = kq;
+        const Planner p(planner.handPtr(), planner.experts(), {}, po);
+        const PlanningScene scene = p.buildScene(model, features, a->seed);
+        const Objective objective(scene, p.experts(), po.objective);
+        for (int n : {1000, 5000, 10000, 50000}) {
+          std::vector<Grasp> g = p.seedGrasps(scene, n, a->seed);
+          std::vector<double> ts;
+          for (int rep = 0; rep < 3; ++rep) {
+            const auto t = Clock::now();
+            objective.evaluateLikelihood(g);
+            ts.push_back(since(t));
+          }
+          const double us = 1e6 * median(ts) / static_cast<double>(g.size());
+          rows.push_back({{"K_Q", kq}, {"candidates", g.size()}, {"us_per_eval", us}});
+          if (!a->json) std::printf("K_Q %6d  candidates %6zu  %8.3f us/eval (wall, %d threads)\n", kq, g.size(), us, a->threads);
+        }
+      }
+      out["sweep"] = rows;
+      if (a->json) std::printf("%s\n", out.dump(2).c_str());
+      return;
+    }
+    std::vector<double> tq, to, tt, eps;
+    std::size_t evals = 0;
+    for (int run = 0; run < a->runs; ++run) {
+      const PlanResult res = planner.plan(model, features, a->seed);
+      evals = 0;
+      for (const auto& s : res.stages) evals += s.evaluations;
+      tq.push_back(res.seconds_query);
+      to.push_back(res.seconds_optimisation);
+      tt.push_back(res.seconds_query + res.seconds_optimisation);
+      eps.push_back(static_cast<double>(evals) / std::max(1e-12, res.seconds_optimisation));
+      if (run == 0 && !res.grasps.empty()) out["best_log_normalised"] = res.grasps.front().grasp.log_normalised;
+      if (run == 0) {
+        std::vector<double> top;
+        for (std::size_t i = 0; i < std::min<std::size_t>(10, res.grasps.size()); ++i) top.push_back(res.grasps[i].grasp.log_normalised);
+        out["median_top10_log_normalised"] = median(top);
+      }
+    }
+    out["runs"] = a->runs;
+    out["seconds_query"] = median(tq);
+    out["seconds_optimisation"] = median(to);
+    out["seconds_total"] = median(tt);
+    out["seconds_total_all_runs"] = tt;
+    out["evaluations"] = evals;
+    out["evaluations_per_second"] = median(eps);
+    out["peak_memory_mib"] = peakMiB();
+    const PlanningScene scene = planner.buildScene(model, features, a->seed);
+    out["reference"] = referenceCheck(planner, scene, a->reference_sample, a->seed ^ 0x2545F4914F6CDD1DULL);
+    if (a->json) {
+      std::printf("%s\n", out.dump(2).c_str());
+      return;
+    }
+    const auto& ref = out["reference"];
+    std::printf("preset %s, %zu features, %d threads, median of %d run(s)\n", a->preset.c_str(), features.size(),
+                a->threads, a->runs);
+    std::printf("query densities   %8.3f s\noptimisation      %8.3f s\ntotal             %8.3f s\n", median(tq), median(to),
+                median(tt));
+    std::printf("evaluations       %zu (%.0f per second)\npeak memory       %.0f MiB\n", evals, median(eps), peakMiB());
+    std::printf("reference check   %zu candidates: fast %.2f us, reference %.2f us per evaluation (x%.1f), max rel diff %.3g, same top-10: %s\n",
+                ref["candidates"].get<std::size_t>(), ref["fast_us_per_eval"].get<double>(),
+                ref["reference_us_per_eval"].get<double>(), ref["speed_ratio"].get<double>(),
+                ref["max_rel_diff"].get<double>(), ref["same_top10"].get<bool>() ? "yes" : "NO");
+  });
+}
+POEGRASP_COMMAND(setupBench);
+
+}  // namespace
+}  // namespace poegrasp::app

@@ -1,0 +1,100 @@
+// Google Benchmark micro-benchmarks of the hot loop of Eq. 23 (issue 7): query density
+// evaluation (index and brute force), configuration density (ball tree and brute force) and the
+// contact model marginal of Alg. 1. Synthetic inputs of the paper's sizes (K_Q = 5000 on an
+// object-sized shell, K_C = 1000 in 20 joints).
+#include <benchmark/benchmark.h>
+
+#include "poegrasp/hand/urdf_hand.hpp"
+#include "poegrasp/inference/query_density.hpp"
+#include "poegrasp/learning/configuration_model.hpp"
+#include "poegrasp/learning/contact_model.hpp"
+
+using namespace poegrasp;
+
+namespace {
+QueryDensity shell(int n, double sigma) {
+  Rng rng(7);
+  std::vector<Pose> p;
+  std::vector<double> w;
+  for (int i = 0; i < n; ++i) {
+    p.emplace_back(0.05 * rng.unitVector(), rng.uniformRotation());
+    w.push_back(0.1 + rng.uniform());
+  }
+  return QueryDensity(0, p, w, sigma, 200.0, 25.0);
+}
+std::vector<Pose> nearPoses(const QueryDensity& d, int n) {
+  Rng rng(3);
+  std::vector<Pose> s;
+  for (int i = 0; i < n; ++i) {
+    const Pose& k = d.kernels()[rng.index(d.size())];
+    s.emplace_back(sampleGaussian3(rng, k.p, d.sigmaP()), sampleVmf(rng, k.q, 200.0));
+  }
+  return s;
+}
+void queryDensity(benchmark::State& st, bool reference) {
+  const QueryDensity d = shell(static_cast<int>(st.range(0)), 1e-3 * static_cast<double>(st.range(1)));
+  const auto s = nearPoses(d, 1024);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const Pose& x = s[i++ & 1023];
+    benchmark::DoNotOptimize(reference ? d.logDensityReference(x) : d.logDensity(x));
+  }
+}
+ConfigurationModel configModel() {
+  Rng rng(5);
+  Eigen::VectorXd a(20), b(20);
+  for (int i = 0; i < 20; ++i) a[i] = rng.uniform(-0.5, 0.5), b[i] = rng.uniform(-0.5, 0.5);
+  std::vector<Eigen::VectorXd> k;
+  std::vector<double> w;
+  for (int j = 0; j < 1000; ++j) {
+    const double g = -1.0 + 2.0 * j / 999.0;
+    k.push_back((1 - g) * a + g * b);
+    w.push_back(std::exp(-(k.back() - a).squaredNorm()));
+  }
+  return ConfigurationModel(k, w, 0.015708, a);
+}
+void configuration(benchmark::State& st, bool reference) {
+  const ConfigurationModel m = configModel();
+  Rng rng(1);
+  std::vector<Eigen::VectorXd> q;
+  for (int i = 0; i < 256; ++i) {
+    Eigen::VectorXd x = m.kernels()[rng.index(1000)];
+    for (int j = 0; j < 20; ++j) x[j] += 0.015 * rng.normal();
+    q.push_back(x);
+  }
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const Eigen::VectorXd& x = q[i++ & 255];
+    benchmark::DoNotOptimize(reference ? m.logDensityReference(x) : m.logDensity(x));
+  }
+}
+void marginal(benchmark::State& st, bool reference) {
+  Rng rng(9);
+  std::vector<ContactKernel> ks(static_cast<std::size_t>(st.range(0)));
+  for (auto& k : ks) k.r = Eigen::Vector2d(rng.normal(20, 10), rng.normal(0, 10)), k.weight = 1.0;
+  KernelBandwidth bw;
+  bw.sigma_r = Eigen::Vector2d(5, 5);
+  const ContactModel m(0, "l", ks, bw);
+  const Eigen::Vector2d r(15, 3);
+  for (auto _ : st) benchmark::DoNotOptimize(reference ? m.logMarginalReference(r) : m.logMarginal(r));
+}
+// Forward kinematics of all links of the DLR-HIT II (Eq. 22).
+void forwardKinematics(benchmark::State& st) {
+  const auto hand = loadUrdfHand(defaultHandUrdfPath());
+  const Eigen::VectorXd q = hand->clampAndCouple(Eigen::VectorXd::Constant(hand->description().numJoints(), 0.3));
+  std::vector<Pose> out;
+  Pose w(Vec3(0.1, 0.0, 0.1), Quat::Identity());
+  for (auto _ : st) {
+    hand->forwardKinematics(w, q, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+}  // namespace
+
+BENCHMARK(forwardKinematics);
+BENCHMARK_CAPTURE(queryDensity, index, false)->Args({5000, 5})->Args({5000, 8})->Args({20000, 8})->Args({500, 8});
+BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5})->Args({5000, 8});
+BENCHMARK_CAPTURE(configuration, ball_tree, false);
+BENCHMARK_CAPTURE(configuration, brute_force, true);
+BENCHMARK_CAPTURE(marginal, fast, false)->Arg(1000);
+BENCHMARK_CAPTURE(marginal, reference, true)->Arg(1000);

@@ -1,0 +1,248 @@
+// Every fast path of the hot loop against its brute-force reference (issue 7), and the
+// objective's independence of the thread count. Tolerances are the documented ones
+// (docs/performance.md): the query density index applies exactly the reference's cut-off, so it
+// differs only by summation order (1e-12 relative here, 1e-6 promised); the configuration model
+// prunes at most K_C e^-25 of the density (absolute log difference below 1e-7).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "experts/collision/collision_expert.hpp"
+#include "experts/configuration/configuration_expert.hpp"
+#include "experts/contact/contact_expert.hpp"
+#include "optimisers/simulated_annealing/simulated_annealing.hpp"
+#include "poegrasp/camera/depth_camera.hpp"
+#include "poegrasp/features/surface_features.hpp"
+#include "poegrasp/hand/urdf_hand.hpp"
+#include "poegrasp/inference/planner.hpp"
+#include "poegrasp/inference/query_density.hpp"
+#include "poegrasp/learning/configuration_model.hpp"
+#include "poegrasp/learning/contact_model.hpp"
+#include "poegrasp/learning/learner.hpp"
+#include "poegrasp/objects/object_model.hpp"
+
+using namespace poegrasp;
+
+namespace {
+
+Quat neg(const Quat& q) { return Quat(-q.w(), -q.x(), -q.y(), -q.z()); }
+
+QueryDensity randomDensity(int n, double sigma_p, double kappa, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Pose> poses;
+  std::vector<double> w;
+  for (int i = 0; i < n; ++i) {
+    // An object-sized shell (radius 5 cm), random orientations and weights.
+    poses.emplace_back(0.05 * rng.unitVector() + Vec3(0.001 * rng.normal(), 0, 0), rng.uniformRotation());
+    w.push_back(0.1 + rng.uniform());
+  }
+  return QueryDensity(0, poses, w, sigma_p, kappa, 25.0);
+}
+
+void expectClose(double fast, double ref, double rel) {
+  EXPECT_NEAR(fast, ref, rel * std::max(1.0, std::abs(ref))) << "fast " << fast << " reference " << ref;
+}
+
+}  // namespace
+
+TEST(QueryDensityFast, MatchesBruteForceOnRandomAndNearKernelPoses) {
+  for (double sigma : {0.002, 0.005, 0.008, 0.02}) {
+    const QueryDensity d = randomDensity(3000, sigma, 200.0, 7);
+    Rng rng(11);
+    for (int i = 0; i < 400; ++i) {
+      Pose s;
+      if (i % 2 == 0) {
+        s = Pose(0.07 * rng.unitVector() * rng.uniform(), rng.uniformRotation());  // anywhere
+      } else {
+        const Pose& k = d.kernels()[rng.index(d.size())];  // near a kernel
+        s = Pose(sampleGaussian3(rng, k.p, sigma), sampleVmf(rng, k.q, 200.0));
+      }
+      const double ref = d.logDensityReference(s);
+      expectClose(d.logDensity(s), ref, 1e-12);
+      // q and -q are the same rotation: identical value (sign-invariant embedding).
+      const Pose t(s.p, neg(s.q));
+      expectClose(d.logDensity(t), ref, 1e-12);
+      expectClose(d.logDensityReference(t), ref, 1e-12);
+      EXPECT_GE(d.logDensity(s), d.floorLog());
+    }
+  }
+}
+
+TEST(QueryDensityFast, FarPoseGetsTheFloor) {
+  const QueryDensity d = randomDensity(500, 0.005, 200.0, 3);
+  const Pose far(Vec3(1.0, 1.0, 1.0), Quat::Identity());
+  EXPECT_EQ(d.logDensity(far), d.floorLog());
+  EXPECT_EQ(d.logDensityReference(far), d.floorLog());
+}
+
+TEST(ConfigurationModelFast, MatchesReferenceNearAndFarFromTheCurve) {
+  const int dim = 20;
+  Rng rng(5);
+  Eigen::VectorXd a(dim), b(dim);
+  for (int i = 0; i < dim; ++i) {
+    a[i] = rng.uniform(-0.5, 0.5);
+    b[i] = rng.uniform(-0.5, 0.5);
+  }
+  std::vector<Eigen::VectorXd> kernels;
+  std::vector<double> w;
+  for (int k = 0; k < 1000; ++k) {
+    const double g = -1.0 + 2.0 * k / 999.0;
+    Eigen::VectorXd h = (1 - g) * a + g * b;
+    for (int i = 0; i < dim; ++i) h[i] = std::clamp(h[i], -0.6, 0.6);  // a clamped segment
+    kernels.push_back(h);
+    w.push_back(std::exp(-(h - a).squaredNorm()));
+  }
+  const ConfigurationModel m(kernels, w, 0.015708, a);
+  for (int i = 0; i < 300; ++i) {
+    Eigen::VectorXd q = kernels[rng.index(kernels.size())];
+    const double spread = i < 100 ? 0.01 : (i < 200 ? 0.05 : 0.5);  // on, near and far from the curve
+    for (int j = 0; j < dim; ++j) q[j] += spread * rng.normal();
+    const double ref = m.logDensityReference(q);
+    EXPECT_NEAR(m.logDensity(q), ref, 1e-7) << "spread " << spread;
+    EXPECT_NEAR(m.logDensity(q.data()), ref, 1e-7);
+  }
+}
+
+TEST(ContactModelFast, MarginalAndConditionalMatchReference) {
+  Rng rng(9);
+  std::vector<ContactKernel> ks;
+  for (int i = 0; i < 400; ++i) {
+    ContactKernel k;
+    k.u = Pose(0.01 * rng.unitVector(), rng.uniformRotation());
+    k.r = Eigen::Vector2d(rng.normal(20, 10), rng.normal(-5, 10));
+    k.weight = 0.1 + rng.uniform();
+    ks.push_back(k);
+  }
+  KernelBandwidth bw;
+  bw.sigma_r = Eigen::Vector2d(5.0, 6.0);
+  const ContactModel m(0, "link", ks, bw);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector2d r(rng.normal(20, 40), rng.normal(0, 40));
+    const double ref = m.logMarginalReference(r);
+    expectClose(m.logMarginal(r), ref, 1e-12);
+    for (double scale : {1.0, 4.0}) {
+      Rng a(100, static_cast<std::uint64_t>(i)), b(100, static_cast<std::uint64_t>(i));
+      Pose ua, ub;
+      const bool fa = m.sampleConditional(r, a, ua, scale), fb = m.sampleConditionalReference(r, b, ub, scale);
+      ASSERT_EQ(fa, fb);
+      if (fa) {
+        // Same kernel picked, same perturbation: identical sample.
+        EXPECT_NEAR((ua.p - ub.p).norm(), 0.0, 1e-12);
+        EXPECT_NEAR(quatAngle(ua.q, ub.q), 0.0, 1e-6);
+      }
+    }
+  }
+}
+
+namespace {
+
+// A real scene: the DLR-HIT II, one shipped demonstration, a 1-view scan of the YCB mug.
+struct Fixture {
+  std::shared_ptr<const Hand> hand;
+  std::shared_ptr<const ModelFile> model;
+  FeatureCloud features;
+  std::vector<std::shared_ptr<const Expert>> experts;
+  PlannerOptions options;
+  Fixture() {
+    hand = loadUrdfHand(defaultHandUrdfPath());
+    const auto paths = shippedDemonstrationPaths();
+    std::vector<Demonstration> demos{loadDemonstration(paths.at(0), hand->description().numJoints())};
+    model = std::make_shared<const ModelFile>(learnModel(*hand, demos, LearningOptions{}, FeatureOptions{}));
+    ScanOptions so;
+    so.views = 1;
+    const ScanResult scan =
+        scanMesh(loadObjectDir(std::string(POEGRASP_SHARED_DIR) + "/data/objects/ycb/025_mug").mesh, 0.0, so, 1);
+    features = computeFeatures(scan.cloud, FeatureOptions{}, 1);
+    experts = {std::make_shared<experts::ContactExpert>(), std::make_shared<experts::ConfigurationExpert>(),
+               std::make_shared<experts::CollisionExpert>()};
+    options.query.num_kernels = 1000;
+  }
+};
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+}  // namespace
+
+TEST(ObjectiveFast, FastExpertsMatchReferencesOnRealCandidates) {
+  const Fixture& f = fixture();
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  const Objective objective(scene, f.experts, f.options.objective);
+  std::vector<Grasp> fast = planner.seedGrasps(scene, 300, 4);
+  std::vector<Grasp> ref = fast;
+  objective.evaluateSelection(fast);
+  objective.evaluateSelectionReference(ref);
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    expectClose(fast[i].log_contact, ref[i].log_contact, 1e-10);
+    EXPECT_NEAR(fast[i].log_configuration, ref[i].log_configuration, 1e-7);
+    // The collision grid finds the same nearest feature as the full scan: identical.
+    EXPECT_EQ(fast[i].log_collision, ref[i].log_collision);
+    expectClose(fast[i].log_normalised, ref[i].log_normalised, 1e-6);
+  }
+}
+
+TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {
+  const Fixture& f = fixture();
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  ObjectiveOptions o1 = f.options.objective, o2 = o1;
+  o1.threads = 1;
+  o2.threads = 2;
+  const Objective one(scene, f.experts, o1), two(scene, f.experts, o2);
+  std::vector<Grasp> a = planner.seedGrasps(scene, 500, 4), b = a;
+  one.evaluateSelection(a);
+  two.evaluateSelection(b);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].log_normalised, b[i].log_normalised);
+    EXPECT_EQ(a[i].table_collision, b[i].table_collision);
+  }
+  // A short anneal with a selection step: same grasps, bit for bit.
+  optimisers::SimulatedAnnealingOptions so;
+  so.steps = 10;
+  so.selection_steps = {1};
+  so.keep_fraction = 0.5;
+  const optimisers::SimulatedAnnealing sa(so);
+  sa.optimise(one, a, 77);
+  sa.optimise(two, b, 77);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    EXPECT_EQ(a[i].log_normalised, b[i].log_normalised);
+    EXPECT_EQ((a[i].wrist.p - b[i].wrist.p).norm(), 0.0);
+    EXPECT_EQ((a[i].joints - b[i].joints).norm(), 0.0);
+  }
+}
+
+TEST(CollisionFast, GridEqualsBruteForcePenetration) {
+  const Fixture& f = fixture();
+  PlanningScene scene;
+  scene.hand = f.hand;
+  scene.model = f.model;
+  scene.features = f.features;
+  const auto prepared = experts::CollisionExpert().prepare(scene);
+  Rng rng(21);
+  const std::size_t links = static_cast<std::size_t>(f.hand->description().numLinks());
+  std::vector<Grasp> g(200);
+  std::vector<Pose> poses, one;
+  const Eigen::VectorXd q = f.model->types.at(0).configuration.grasp();
+  for (auto& x : g) {
+    // Wrists around and inside the mug (the cloud is near the origin): many penetrations.
+    x.wrist = Pose(Vec3(rng.normal(0, 0.05), rng.normal(0, 0.05), rng.uniform(0.0, 0.12)), rng.uniformRotation());
+    x.joints = q;
+    f.hand->forwardKinematics(x.wrist, q, one);
+    poses.insert(poses.end(), one.begin(), one.end());
+  }
+  ASSERT_EQ(poses.size(), g.size() * links);
+  ExpertBatch b{0, g.data(), g.size(), poses.data()};
+  std::vector<double> fast(g.size()), ref(g.size());
+  prepared->evaluate(b, fast.data());
+  prepared->evaluateReference(b, ref.data());
+  int penetrating = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_EQ(fast[i], ref[i]);
+    penetrating += ref[i] < 0;
+  }
+  EXPECT_GT(penetrating, 10);  // the test exercises real penetrations
+}
