@@ -20,7 +20,7 @@ QueryDensity shell(int n, double sigma) {
     p.emplace_back(0.05 * rng.unitVector(), rng.uniformRotation());
     w.push_back(0.1 + rng.uniform());
   }
-  return QueryDensity(0, p, w, sigma, 200.0, 25.0);
+  return QueryDensity(0, p, w, sigma, 200.0, QueryDensityOptions{}.cutoff);
 }
 std::vector<Pose> nearPoses(const QueryDensity& d, int n) {
   Rng rng(3);

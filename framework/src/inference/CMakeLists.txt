@@ -1,5 +1,4 @@
 target_sources(poegrasp_core PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/pose_index.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/query_density.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/objective.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/planner.cpp

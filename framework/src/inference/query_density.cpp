@@ -36,46 +36,118 @@ QueryDensity::QueryDensity(int link, std::vector<Pose> kernels, std::vector<doub
   }
   log_norm_ = -3.0 * (std::log(sigma_p_) + 0.5 * std::log(2.0 * M_PI)) + logVmfC4(kappa_) + kappa_ - std::log(2.0);
   floor_log_ = log_norm_ - std::log(static_cast<double>(poses_.size())) - cutoff_;
-  // The index reports each kernel once only if its two quaternion signs cannot both be inside
-  // the cut-off ball: cutoff < kappa / 2 (see pose_index.hpp). Otherwise use brute force.
-  use_index_ = cutoff_ < 0.5 * kappa_;
-  if (use_index_) index_ = PoseIndex(poses_, sigma_p_, kappa_);
+  buildGrid();
 }
 
-double QueryDensity::logDensity(const Pose& s) const {
-  if (!use_index_) return logDensityReference(s);
-  // Sum relative to the largest term seen so far; exact log-sum-exp in one pass.
-  double mx = -1e300, sum = 0.0;
-  index_.radiusSearch(s, cutoff_, [&](std::uint32_t j, double d2) {
-    const double t = log_weights_[j] - d2;
-    if (t > mx) {
-      sum = sum * std::exp(mx - t) + 1.0;
-      mx = t;
-    } else {
-      sum += std::exp(t - mx);
-    }
-  });
-  if (sum == 0.0) return floor_log_;
-  return std::max(floor_log_, log_norm_ + mx + std::log(sum));
-}
-
-double QueryDensity::logDensityReference(const Pose& s) const {
-  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
-  double mx = -1e300, sum = 0.0;
+void QueryDensity::buildGrid() {
+  // A kernel can pass the cut-off only if its position term alone does:
+  // |dp|^2 / (2 sigma^2) <= cutoff, i.e. |dp| <= r = sigma sqrt(2 cutoff).
+  // With cells of side r / 2 the kernels within r of a query lie in the cells of a 5 x 5 x 5
+  // block whose nearest point is within r; fewer kernels are scanned than with 27 cells of r.
+  const double radius = sigma_p_ * std::sqrt(2.0 * cutoff_);
+  double cell = 0.5 * radius;
+  radius_ = radius;
+  Eigen::AlignedBox3d box;
+  for (const Pose& k : poses_) box.extend(k.p);
+  const Vec3 extent = box.sizes();
+  // Never more than 64 cells per axis (a few kernels far apart would waste memory otherwise).
+  cell = std::max(cell, extent.maxCoeff() / 64.0);
+  inv_cell_ = 1.0 / cell;
+  grid_origin_ = box.min();
+  nx_ = static_cast<int>(extent.x() * inv_cell_) + 1;
+  ny_ = static_cast<int>(extent.y() * inv_cell_) + 1;
+  nz_ = static_cast<int>(extent.z() * inv_cell_) + 1;
+  const std::size_t cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
+  std::vector<std::uint32_t> cell_of(poses_.size());
+  std::vector<std::uint32_t> count(cells + 1, 0);
   for (std::size_t j = 0; j < poses_.size(); ++j) {
-    const double d2 = a * (poses_[j].p - s.p).squaredNorm() + kappa_ * (1.0 - quatAbsDot(poses_[j].q, s.q));
-    if (d2 > cutoff_) continue;
-    const double t = log_weights_[j] - d2;
-    if (t > mx) {
-      sum = sum * std::exp(mx - t) + 1.0;
-      mx = t;
-    } else {
-      sum += std::exp(t - mx);
+    const Vec3 c = (poses_[j].p - grid_origin_) * inv_cell_;
+    const int ix = std::min(nx_ - 1, static_cast<int>(c.x())), iy = std::min(ny_ - 1, static_cast<int>(c.y())),
+              iz = std::min(nz_ - 1, static_cast<int>(c.z()));
+    cell_of[j] = static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ny_ + iy) * nx_ + ix);
+    ++count[cell_of[j] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) count[c + 1] += count[c];
+  cell_begin_ = count;
+  const std::size_t n = poses_.size();
+  for (auto* v : {&px_, &py_, &pz_, &qw_, &qx_, &qy_, &qz_, &lw_}) v->resize(n);
+  std::vector<std::uint32_t> fill(cell_begin_.begin(), cell_begin_.end() - 1);
+  for (std::size_t j = 0; j < n; ++j) {  // counting sort: stable, so the order is deterministic
+    const std::uint32_t at = fill[cell_of[j]]++;
+    const Pose& k = poses_[j];
+    px_[at] = k.p.x();
+    py_[at] = k.p.y();
+    pz_[at] = k.p.z();
+    qw_[at] = k.q.w();
+    qx_[at] = k.q.x();
+    qy_[at] = k.q.y();
+    qz_[at] = k.q.z();
+    lw_[at] = log_weights_[j];
+  }
+}
+
+// log Q(s) over the kernels passing the cut-off d2 = |dp|^2 / (2 sigma^2) + kappa (1 - |q.q'|)
+// <= cutoff: all of them (kAll, the reference) or those of the grid cells within the position
+// radius of s (the same set: a kernel outside those cells fails the position term alone). The sum runs relative
+// to the largest term seen so far: one pass, no overflow.
+template <bool kAll>
+double QueryDensity::evaluate(const Pose& s) const {
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  const double x = s.p.x(), y = s.p.y(), z = s.p.z();
+  const double w = s.q.w(), qx = s.q.x(), qy = s.q.y(), qz = s.q.z();
+  double mx = -1e300, sum = 0.0;
+  auto scan = [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t j = begin; j < end; ++j) {
+      const double dx = px_[j] - x, dy = py_[j] - y, dz = pz_[j] - z;
+      const double dp = a * (dx * dx + dy * dy + dz * dz);
+      if (dp > cutoff_) continue;
+      const double dot = std::abs(qw_[j] * w + qx_[j] * qx + qy_[j] * qy + qz_[j] * qz);
+      const double d2 = dp + kappa_ * (1.0 - std::min(1.0, dot));
+      if (d2 > cutoff_) continue;
+      const double t = lw_[j] - d2;
+      if (t > mx) {
+        sum = sum * std::exp(mx - t) + 1.0;
+        mx = t;
+      } else {
+        sum += std::exp(t - mx);
+      }
+    }
+  };
+  if (kAll) {
+    scan(0, static_cast<std::uint32_t>(px_.size()));
+  } else {
+    const Vec3 c = (s.p - grid_origin_) * inv_cell_;
+    const int reach = static_cast<int>(std::ceil(radius_ * inv_cell_));
+    const int cx = static_cast<int>(std::floor(c.x())), cy = static_cast<int>(std::floor(c.y())),
+              cz = static_cast<int>(std::floor(c.z()));
+    const double r2 = radius_ * radius_ * inv_cell_ * inv_cell_;  // in cell units
+    // Squared distance (cell units) from the query to the nearest point of cell index i on one axis.
+    auto gap = [](double q, int i) {
+      const double d = q < i ? i - q : (q > i + 1 ? q - (i + 1) : 0.0);
+      return d * d;
+    };
+    for (int k = std::max(0, cz - reach); k <= std::min(nz_ - 1, cz + reach); ++k) {
+      const double gk = gap(c.z(), k);
+      if (gk > r2) continue;
+      for (int j = std::max(0, cy - reach); j <= std::min(ny_ - 1, cy + reach); ++j) {
+        const double gj = gk + gap(c.y(), j);
+        if (gj > r2) continue;
+        // The cells of one row within reach form one contiguous run of the sorted kernels.
+        int i0 = std::max(0, cx - reach), i1 = std::min(nx_ - 1, cx + reach);
+        while (i0 <= i1 && gj + gap(c.x(), i0) > r2) ++i0;
+        while (i1 >= i0 && gj + gap(c.x(), i1) > r2) --i1;
+        if (i0 > i1) continue;
+        const std::size_t row = (static_cast<std::size_t>(k) * ny_ + j) * nx_;
+        scan(cell_begin_[row + i0], cell_begin_[row + i1 + 1]);
+      }
     }
   }
   if (sum == 0.0) return floor_log_;
   return std::max(floor_log_, log_norm_ + mx + std::log(sum));
 }
+
+double QueryDensity::logDensity(const Pose& s) const { return evaluate<false>(s); }
+double QueryDensity::logDensityReference(const Pose& s) const { return evaluate<true>(s); }
 
 Pose QueryDensity::sample(Rng& rng) const {
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), rng.uniform());

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "poegrasp/cloud/point_cloud.hpp"
-#include "poegrasp/inference/pose_index.hpp"
 #include "poegrasp/learning/contact_model.hpp"
 #include "poegrasp/math/kernels.hpp"
 
@@ -21,9 +20,12 @@ struct QueryDensityOptions {
   bool silverman = true;
   double sigma_p_min = 0.002;  ///< m, floor of the Silverman bandwidth
   double sigma_p_max = 0.02;   ///< m, ceiling of the Silverman bandwidth
-  /// Kernels whose log value is more than this below their peak are ignored (the original cuts
-  /// at 5 sigma_p and 1 - |q.q'| > 25 / kappa, i.e. e^-25).
-  double cutoff = 25.0;
+  /// Kernels whose log value is more than this below their peak are ignored, in the fast path and
+  /// the reference alike (the original cuts at e^-25: 5 sigma_p and 1 - |q.q'| > 25 / kappa).
+  /// The default, 12, drops terms below e^-12 = 6e-6 of their peak; it shrinks the searched
+  /// position radius from 7.1 to 4.9 sigma_p and the orientation cone from 58 to 40 degrees
+  /// (docs/performance.md).
+  double cutoff = 12.0;
   int max_retries = 100;        ///< re-draws of (v, r) when r matches no model feature
   int max_widenings = 10;       ///< then the curvature bandwidth is doubled, up to this many times
   /// Bandwidth of the object model O(v, r) (Eq. 9) used for sampling test features.
@@ -66,8 +68,16 @@ class QueryDensity {
   double sigma_p_ = 0.005, kappa_ = 200.0, cutoff_ = 25.0;
   double log_norm_ = 0.0;  // log N_3 normaliser + log C_4 + kappa - log 2
   double floor_log_ = 0.0;
-  bool use_index_ = true;
-  PoseIndex index_;
+  // The fast path's structure of arrays, sorted by grid cell (kernel j of the sorted order is
+  // order_[j] of poses_).
+  std::vector<double> px_, py_, pz_, qw_, qx_, qy_, qz_, lw_;
+  std::vector<std::uint32_t> cell_begin_;  // size cells + 1
+  Vec3 grid_origin_ = Vec3::Zero();
+  double inv_cell_ = 1.0, radius_ = 0.0;
+  int nx_ = 1, ny_ = 1, nz_ = 1;
+  void buildGrid();
+  template <bool kAll>
+  double evaluate(const Pose& s) const;
 };
 
 /// Alg. 1: K_Q samples (v, r) ~ O, u ~ M_i(u | r), weight M_i(r), s = v o u. Deterministic for a
