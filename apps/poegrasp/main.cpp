@@ -1,5 +1,6 @@
 // poegrasp: learn dexterous grasps from one demonstration and plan them on novel objects.
-// Exit codes: 0 success, 2 bad input (one line naming what and where), 1 internal error.
+// Exit codes: 0 success, 2 bad input (one line naming what and where), 1 internal error,
+// 130 interrupted (Ctrl-C or SIGTERM: the run stopped at a check point, outputs are whole).
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -7,6 +8,7 @@
 
 #include "command.hpp"
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/log.hpp"
 
 namespace poegrasp::app {
@@ -45,16 +47,24 @@ int main(int argc, char** argv) {
     log::setLevel(g.quiet ? log::Level::Warn : g.verbose ? log::Level::Debug : log::Level::Info);
   });
   for (auto& [name, setup] : app::registeredCommands()) setup(root);
+  interrupt::install();
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = root.exit(e);
     return rc == 0 ? 0 : 2;
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "poegrasp: interrupted\n");
+    return 130;
   } catch (const InputError& e) {
     std::fprintf(stderr, "poegrasp: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "poegrasp: internal error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    // Not a std::exception (a plugin threw an int...): still an internal error, never a crash.
+    std::fprintf(stderr, "poegrasp: internal error: unknown exception\n");
     return 1;
   }
   return 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/log.hpp"
 #include "poegrasp/math/kernels.hpp"
 
@@ -42,6 +43,7 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
   report.evaluations += grasps.size();
   std::vector<Grasp> proposals;
   for (int k = 1; k <= o.steps; ++k) {
+    interrupt::throwIfRequested();  // Ctrl-C: stop between steps (nothing is written half-way)
     if (std::find(o.selection_steps.begin(), o.selection_steps.end(), k) != o.selection_steps.end()) {
       objective.evaluateSelection(grasps);
       rankByNormalised(grasps);

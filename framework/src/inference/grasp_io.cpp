@@ -17,6 +17,8 @@ Pose poseFrom(const json& j) {
   const auto p = j.at("position").get<std::vector<double>>();
   const auto q = j.at("quaternion_wxyz").get<std::vector<double>>();
   if (p.size() != 3 || q.size() != 4) throw InputError("pose needs position[3] and quaternion_wxyz[4]");
+  // normalized() leaves a zero quaternion zero: no rotation at all, NaN frames downstream.
+  if (!(Quat(q[0], q[1], q[2], q[3]).norm() > 1e-6)) throw InputError("pose has a zero quaternion");
   return Pose(Vec3(p[0], p[1], p[2]), Quat(q[0], q[1], q[2], q[3]).normalized());
 }
 json vec(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
@@ -46,6 +48,7 @@ std::string graspsToJson(const GraspsFile& f) {
   j["timings"] = {{"query_densities_s", f.seconds_query}, {"optimisation_s", f.seconds_optimisation}, {"total_s", f.seconds_total}};
   j["candidates"] = {{"final", f.candidates_final}, {"collision_free", f.candidates_collision_free}, {"returned", f.grasps.size()}};
   j["grasp_types"] = f.type_names;
+  j["query_density_weight_sums"] = f.density_weight_sums;
   json grasps = json::array();
   int rank = 1;
   for (const PlannedGrasp& p : f.grasps) {
@@ -100,6 +103,7 @@ GraspsFile loadGrasps(const std::string& path) {
     f.candidates_final = j.at("candidates").at("final");
     f.candidates_collision_free = j.at("candidates").at("collision_free");
     f.type_names = j.value("grasp_types", std::vector<std::string>{});
+    f.density_weight_sums = j.value("query_density_weight_sums", std::vector<std::vector<double>>{});
     f.config_yaml = j.value("config", "");
     for (const json& jg : j.at("grasps")) {
       PlannedGrasp p;

@@ -6,6 +6,7 @@
 
 #include "poegrasp/config/graph.hpp"
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/io.hpp"
 #include "poegrasp/core/log.hpp"
 
@@ -58,6 +59,8 @@ GraspsFile runPlan(const PlanSetup& setup, std::shared_ptr<const ModelFile> mode
   FeatureStats stats;
   const FeatureCloud features = computeFeatures(cloud, r.features, r.seed, &stats);
   log::info("features: " + stats.brief());
+  // Ctrl-C between stages; the planner's own loops do not poll yet (docs/robustness.md).
+  interrupt::throwIfRequested();
   const PlanResult result = setup.planner->plan(model, features, r.seed);
   GraspsFile f;
   f.hand = hand.description().name;
@@ -75,6 +78,7 @@ GraspsFile runPlan(const PlanSetup& setup, std::shared_ptr<const ModelFile> mode
   f.candidates_final = result.candidates_final;
   f.candidates_collision_free = result.candidates_collision_free;
   for (const auto& t : model->types) f.type_names.push_back(t.name);
+  f.density_weight_sums = result.density_weight_sums;
   f.grasps = result.grasps;
   return f;
 }

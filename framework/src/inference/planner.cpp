@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/log.hpp"
 
 namespace poegrasp {
@@ -142,6 +143,7 @@ PlanResult Planner::plan(std::shared_ptr<const ModelFile> model, const FeatureCl
   log::info("optimising " + std::to_string(grasps.size()) + " seed grasps");
   std::uint64_t stage_seed = seed;
   for (const auto& opt : chain_) {
+    interrupt::throwIfRequested();
     stage_seed = stage_seed * 6364136223846793005ULL + 1442695040888963407ULL;
     result.stages.push_back(opt->optimise(objective, grasps, stage_seed));
   }

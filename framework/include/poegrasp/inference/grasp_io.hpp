@@ -22,6 +22,9 @@ struct GraspsFile {
   double seconds_query = 0, seconds_optimisation = 0, seconds_total = 0;
   std::size_t candidates_final = 0, candidates_collision_free = 0;
   std::vector<std::string> type_names;
+  /// Raw weight sum of every query density, [type][contact model] (Alg. 1's sum of M_i(r)):
+  /// how well the object's curvatures match each contact model.
+  std::vector<std::vector<double>> density_weight_sums;
   std::vector<PlannedGrasp> grasps;  ///< ranked, best first
 };
 

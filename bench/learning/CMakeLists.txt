@@ -1,0 +1,2 @@
+add_executable(poegrasp_bench_learning bench_learning.cpp)
+target_link_libraries(poegrasp_bench_learning PRIVATE poegrasp::core)

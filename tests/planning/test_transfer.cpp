@@ -1,0 +1,113 @@
+// On a fresh cloud of a training object itself, the best grasp of that object's type puts its
+// contact links close to where the demonstration put them (Sec. 4 recovers the taught grasp),
+// within the resolution the contact models' 1 cm cut-off allows.
+#include <gtest/gtest.h>
+
+#include "experts/collision/collision_expert.hpp"
+#include "experts/configuration/configuration_expert.hpp"
+#include "experts/contact/contact_expert.hpp"
+#include "optimisers/simulated_annealing/simulated_annealing.hpp"
+#include "poegrasp/hand/urdf_hand.hpp"
+#include "poegrasp/inference/planner.hpp"
+#include "poegrasp/learning/learner.hpp"
+#include "poegrasp/learning/teach.hpp"
+
+#include <cstdio>
+
+using namespace poegrasp;
+
+namespace {
+
+struct Transfer {
+  std::shared_ptr<UrdfHand> hand = UrdfHand::fromFile(defaultHandUrdfPath());
+  Demonstration demo;
+  std::shared_ptr<const ModelFile> model;
+  FeatureCloud test_features;
+  explicit Transfer(const std::string& type) {
+    demo = loadDemonstration(std::string(POEGRASP_SOURCE_DIR) + "/hands/dlr_hit2/demonstrations/" + type + ".yaml", 20);
+    model = std::make_shared<const ModelFile>(learnModel(*hand, {demo}, LearningOptions{}, FeatureOptions{}));
+    // A new scan of the same object, with other camera noise (seed 7, the training used 1).
+    ScanOptions so;
+    so.views = 7;
+    const ObjectModel object = demonstrationObject(demo);
+    test_features = computeFeatures(scanMesh(object.mesh, demo.object_yaw, so, 7).cloud, FeatureOptions{}, 7);
+  }
+  Planner planner(int threads = 1) const {
+    optimisers::SimulatedAnnealingOptions sa;
+    sa.steps = 150;
+    sa.selection_steps = {1, 20};
+    sa.keep_fraction = 0.25;
+    PlannerOptions o;
+    o.initial_candidates = 4000;
+    o.query.num_kernels = 2000;
+    o.objective.threads = threads;
+    return Planner(hand,
+                   {std::make_shared<experts::ContactExpert>(), std::make_shared<experts::ConfigurationExpert>(),
+                    std::make_shared<experts::CollisionExpert>()},
+                   {std::make_shared<optimisers::SimulatedAnnealing>(sa)}, o);
+  }
+};
+
+}  // namespace
+
+// The handle is locally a curved bar and the mug is round: a grasp may slide along the handle
+// and still match every contact model equally. So the test compares what is invariant to that:
+// the hand shape (joints), each contact link's distance to the object's surface, and, for the
+// placement itself, the nearest of the top grasps of that type.
+TEST(Transfer, TrainingObjectRecoversTheDemonstratedContacts) {
+  Transfer t("handle");
+  const PlanResult r = t.planner().plan(t.model, t.test_features, 3);
+  ASSERT_FALSE(r.grasps.empty());
+  const ObjectModel object = demonstrationObject(t.demo);
+  const TriangleMesh world = object.mesh.transformed(placeOnTable(object.mesh, t.demo.object_yaw).pose());
+  const LinkSurfaceDistance surface(world, 0.001);
+  std::vector<Pose> taught;
+  t.hand->forwardKinematics(t.demo.grasp().wrist, t.demo.grasp().joints, taught);
+  const auto& links = t.hand->description().links;
+  double nearest_mean = 1e9;
+  for (std::size_t rank = 0; rank < r.grasps.size() && rank < 10; ++rank) {
+    const Grasp& g = r.grasps[rank].grasp;
+    std::vector<Pose> planned;
+    t.hand->forwardKinematics(g.wrist, g.joints, planned);
+    double sum = 0.0, surface_gap = 0.0;
+    for (const auto& cm : t.model->types[0].contacts) {
+      const std::size_t l = static_cast<std::size_t>(cm.link());
+      sum += (planned[l].p - taught[l].p).norm();
+      surface_gap = std::max(surface_gap, std::abs(surface.distance(links[l], planned[l]) - surface.distance(links[l], taught[l])));
+    }
+    const double mean = sum / t.model->types[0].contacts.size();
+    nearest_mean = std::min(nearest_mean, mean);
+    if (rank == 0) {
+      const double joint_rms = std::sqrt((g.joints - t.demo.grasp().joints).squaredNorm() / 20.0);
+      std::printf("best grasp: mean contact-link displacement %.1f mm, largest change of a contact link's distance to the surface %.1f mm, joint RMS %.3f rad\n",
+                  mean * 1000, surface_gap * 1000, joint_rms);
+      // Resolution of the method at the reference parameters: a contact model keeps every feature
+      // within delta = 1 cm of its link with weight exp(-50 d^2) >= 0.995 (Eq. 11), so each query
+      // density is the demonstrated link pose smeared over about delta. Measured: 15-16 mm mean,
+      // 13-15 mm for the worst link's distance to the surface (test output); bounds 2 delta.
+      EXPECT_LT(mean, 0.02);
+      EXPECT_LT(surface_gap, 0.02);
+      // The hand shape is the taught one: the configuration kernels are pi/200 wide.
+      EXPECT_LT(joint_rms, 0.1);
+    }
+  }
+  std::printf("nearest of the top 10: mean contact-link displacement %.1f mm\n", nearest_mean * 1000);
+  // Among the top grasps of the type, one lies within about delta of the demonstration
+  // (measured 9.5-13 mm).
+  EXPECT_LT(nearest_mean, 0.015);
+}
+
+TEST(Transfer, SameSeedSameGraspsWithOneAndTwoThreads) {
+  Transfer t("pinch");
+  const PlanResult a = t.planner(1).plan(t.model, t.test_features, 11);
+  const PlanResult b = t.planner(2).plan(t.model, t.test_features, 11);
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  ASSERT_FALSE(a.grasps.empty());
+  for (std::size_t i = 0; i < a.grasps.size(); ++i) {
+    EXPECT_EQ(a.grasps[i].grasp.id, b.grasps[i].grasp.id);
+    EXPECT_EQ(a.grasps[i].grasp.wrist.p, b.grasps[i].grasp.wrist.p);
+    EXPECT_EQ(a.grasps[i].grasp.wrist.q.coeffs(), b.grasps[i].grasp.wrist.q.coeffs());
+    EXPECT_EQ(a.grasps[i].grasp.joints, b.grasps[i].grasp.joints);
+    EXPECT_EQ(a.grasps[i].grasp.log_normalised, b.grasps[i].grasp.log_normalised);
+  }
+}
