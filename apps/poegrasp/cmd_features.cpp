@@ -3,7 +3,10 @@
 #include <cstdio>
 
 #include "command.hpp"
+#include "plugin_host_cli.hpp"
+#include "poegrasp/cloud/cloud_checks.hpp"
 #include "poegrasp/cloud/cloud_io.hpp"
+#include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/log.hpp"
 #include "poegrasp/features/surface_features.hpp"
 
@@ -31,11 +34,15 @@ void setupFeatures(CLI::App& root) {
   c->callback([a] {
     using namespace poegrasp;
     a->options.ambiguity_sampling = !a->no_ambiguity;
+    app::checkOutputWritable(a->out);
     CloudReadInfo info;
-    const PointCloud cloud = loadPointCloud(a->in, &info);
+    PointCloud cloud = loadPointCloud(a->in, &info);
     if (info.skipped_nonfinite) log::info(a->in + ": skipped " + std::to_string(info.skipped_nonfinite) + " NaN/Inf points");
+    checkCloud(cloud, a->in);
+    cloud = limitCloudSize(std::move(cloud), a->in);
     FeatureStats st;
     const FeatureCloud f = computeFeatures(cloud, a->options, a->seed, &st);
+    interrupt::throwIfRequested();
     saveFeatureCloud(a->out, f);
     std::fprintf(stderr, "features: %s -> %s\n", st.brief().c_str(), a->out.c_str());
   });

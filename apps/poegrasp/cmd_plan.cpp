@@ -4,8 +4,10 @@
 
 #include "command.hpp"
 #include "plugin_host_cli.hpp"
+#include "poegrasp/cloud/cloud_checks.hpp"
 #include "poegrasp/cloud/cloud_io.hpp"
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/log.hpp"
 #include "poegrasp/inference/plan_session.hpp"
 
@@ -46,6 +48,7 @@ void setupPlan(CLI::App& root) {
   c->add_option("--top", a->top, "Grasps summarised on stdout");
   c->add_option("--out", a->out, "Grasps file to write (JSON)")->required();
   c->callback([a] {
+    checkOutputWritable(a->out);
     const PluginHost host = makePluginHost();
     PlanRequest r;
     r.preset = a->preset;
@@ -54,11 +57,20 @@ void setupPlan(CLI::App& root) {
     r.planner = a->planner;
     r.seed = a->seed;
     if (a->threads > 0) r.threads = a->threads;
+    // Ctrl-C is honoured between stages (interrupt.hpp); nothing is written before the last one,
+    // so an interrupted plan leaves the previous grasps file, if any, untouched.
     const PlanSetup setup = setupPlanner(r, host);
+    interrupt::throwIfRequested();
     auto model = std::make_shared<const ModelFile>(loadModel(a->model));
+    interrupt::throwIfRequested();
     CloudReadInfo info;
-    const PointCloud cloud = loadPointCloud(a->cloud, &info);
+    PointCloud cloud = loadPointCloud(a->cloud, &info);
+    if (info.skipped_nonfinite) log::info(a->cloud + ": skipped " + std::to_string(info.skipped_nonfinite) + " NaN/Inf points");
+    checkCloud(cloud, a->cloud);
+    cloud = limitCloudSize(std::move(cloud), a->cloud);
+    interrupt::throwIfRequested();
     const GraspsFile f = runPlan(setup, model, a->model, cloud, a->cloud, r);
+    interrupt::throwIfRequested();
     saveGrasps(a->out, f);
     log::info("query densities " + std::to_string(f.seconds_query) + " s, optimisation " +
               std::to_string(f.seconds_optimisation) + " s; " + std::to_string(f.candidates_final) + " final candidates, " +

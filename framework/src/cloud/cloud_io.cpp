@@ -75,8 +75,11 @@ PointCloud fromTable(const CloudTable& t, const std::string& path, CloudReadInfo
       const Vec3 vp(t.columns[ivx][i], t.columns[ivy][i], t.columns[ivz][i]);
       int v;
       if (iv >= 0) {
-        v = static_cast<int>(t.columns[iv][i]);
-        if (v < 0 || v > 1000000) throw InputError(path + ": bad view index " + std::to_string(v) + " at point " + std::to_string(i));
+        // Range check before the cast: a NaN or huge value cast to int is undefined behaviour.
+        const double dv = t.columns[iv][i];
+        if (!(dv >= 0 && dv <= 1000000))
+          throw InputError(path + ": bad view index " + std::to_string(dv) + " at point " + std::to_string(i));
+        v = static_cast<int>(dv);
         view_vp.emplace(v, vp);
       } else {
         auto [it, ins] = vp_index.emplace(std::array<double, 3>{vp.x(), vp.y(), vp.z()}, static_cast<int>(vp_index.size()));

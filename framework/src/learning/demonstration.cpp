@@ -101,10 +101,17 @@ Demonstration loadDemonstration(const std::string& path, int num_joints) {
     r.onlyKeys(c, "cloud", {"file", "views", "seed"});
     if (c["file"]) d.cloud_file = r.text(c["file"], "cloud.file");
     if (c["views"]) {
-      d.cloud_views = static_cast<int>(r.number(c["views"], "cloud.views"));
-      if (d.cloud_views != 1 && d.cloud_views != 7) r.fail(c["views"], "cloud.views", "must be 1 or 7");
+      // Compare as a double first: casting 1e300 to int is undefined behaviour.
+      const double views = r.number(c["views"], "cloud.views");
+      if (views != 1 && views != 7) r.fail(c["views"], "cloud.views", "must be 1 or 7");
+      d.cloud_views = static_cast<int>(views);
     }
-    if (c["seed"]) d.cloud_seed = static_cast<std::uint64_t>(r.number(c["seed"], "cloud.seed"));
+    if (c["seed"]) {
+      const double seed = r.number(c["seed"], "cloud.seed");
+      if (!(seed >= 0 && seed < 18446744073709551616.0) || seed != std::floor(seed))
+        r.fail(c["seed"], "cloud.seed", "must be a whole number in [0, 2^64)");
+      d.cloud_seed = static_cast<std::uint64_t>(seed);
+    }
   }
   const YAML::Node p = r.need(root, "path", "path");
   if (!p.IsSequence() || p.size() < 2) r.fail(p, "path", "expected at least two waypoints (pre-grasp first, grasp last)");

@@ -35,7 +35,10 @@ namespace {
 
 json poseJson(const Pose& p) { return json::array({p.p.x(), p.p.y(), p.p.z(), p.q.w(), p.q.x(), p.q.y(), p.q.z()}); }
 Pose poseFrom(const json& j) {
-  return Pose(Vec3(j.at(0), j.at(1), j.at(2)), Quat(j.at(3).get<double>(), j.at(4), j.at(5), j.at(6)));
+  const Quat q(j.at(3).get<double>(), j.at(4), j.at(5), j.at(6));
+  // A zero quaternion is no rotation at all: it would silently give NaN frames downstream.
+  if (!(q.norm() > 1e-6)) throw InputError("a pose has a zero quaternion");
+  return Pose(Vec3(j.at(0), j.at(1), j.at(2)), q.normalized());
 }
 json vecJson(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
 Eigen::VectorXd vecFrom(const json& j) {
@@ -146,18 +149,51 @@ ModelFile loadModel(const std::string& path) {
         bw.sigma_p = jc.at("sigma_p");
         bw.kappa_q = jc.at("kappa_q");
         bw.sigma_r = Eigen::Vector2d(jc.at("sigma_r").at(0), jc.at("sigma_r").at(1));
-        t.contacts.push_back(ContactModel::fromNormalised(jc.at("link"), jc.at("link_name"), std::move(kernels), bw,
-                                                          jc.at("weight_sum")));
+        // The link indexes the hand's links in planning: check it against the names stored here.
+        const int link = jc.at("link");
+        const std::string link_name = jc.at("link_name");
+        if (link < 0 || static_cast<std::size_t>(link) >= m.hand_links.size() || m.hand_links[link] != link_name)
+          throw InputError("contact model of link " + std::to_string(link) + " ('" + link_name +
+                           "') does not match the hand's links");
+        if (!(bw.sigma_p > 0 && bw.kappa_q > 0 && bw.sigma_r[0] > 0 && bw.sigma_r[1] > 0))
+          throw InputError("contact model of link '" + link_name + "' has a bandwidth that is not > 0");
+        t.contacts.push_back(ContactModel::fromNormalised(link, link_name, std::move(kernels), bw, jc.at("weight_sum")));
       }
       const json& jm = jt.at("configuration_model");
+      // Sizes are checked here: the models index them without checks (Eigen asserts, or reads
+      // out of bounds in a release build).
+      const std::string where = "grasp type '" + t.name + "': ";
+      const std::size_t nj = m.hand_joints.size();
+      const Eigen::VectorXd grasp = vecFrom(jm.at("grasp"));
+      if (static_cast<std::size_t>(grasp.size()) != nj)
+        throw InputError(where + "configuration_model.grasp has " + std::to_string(grasp.size()) + " joints, the hand " +
+                         std::to_string(nj));
       std::vector<Eigen::VectorXd> kernels;
-      for (const json& k : jm.at("kernels")) kernels.push_back(vecFrom(k));
-      t.configuration = ConfigurationModel(std::move(kernels), jm.at("weights").get<std::vector<double>>(),
-                                           jm.at("sigma"), vecFrom(jm.at("grasp")), true);
-      for (const json& w : jt.at("path")) t.path.push_back(Waypoint{poseFrom(w.at("wrist")), vecFrom(w.at("joints"))});
+      for (const json& k : jm.at("kernels")) {
+        kernels.push_back(vecFrom(k));
+        if (kernels.back().size() != grasp.size())
+          throw InputError(where + "configuration_model.kernels[" + std::to_string(kernels.size() - 1) + "] has " +
+                           std::to_string(kernels.back().size()) + " joints, the hand " + std::to_string(nj));
+      }
+      auto weights = jm.at("weights").get<std::vector<double>>();
+      if (weights.size() != kernels.size())
+        throw InputError(where + "configuration_model has " + std::to_string(kernels.size()) + " kernels but " +
+                         std::to_string(weights.size()) + " weights");
+      const double sigma = jm.at("sigma");
+      if (!(sigma > 0)) throw InputError(where + "configuration_model.sigma must be > 0");
+      t.configuration = ConfigurationModel(std::move(kernels), std::move(weights), sigma, grasp, true);
+      for (const json& w : jt.at("path")) {
+        t.path.push_back(Waypoint{poseFrom(w.at("wrist")), vecFrom(w.at("joints"))});
+        if (static_cast<std::size_t>(t.path.back().joints.size()) != nj)
+          throw InputError(where + "a path waypoint has " + std::to_string(t.path.back().joints.size()) +
+                           " joints, the hand " + std::to_string(nj));
+      }
+      if (t.path.empty()) throw InputError(where + "empty approach path");
       m.types.push_back(std::move(t));
     }
   } catch (const json::exception& e) {
+    throw InputError(path + ": malformed poegrasp model file: " + e.what());
+  } catch (const InputError& e) {
     throw InputError(path + ": malformed poegrasp model file: " + e.what());
   }
   return m;

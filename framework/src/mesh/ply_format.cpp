@@ -1,5 +1,6 @@
 #include "ply_format.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 
@@ -53,6 +54,22 @@ double readBinary(const char* p, const std::string& t) {
   if (t == "uint" || t == "uint32") return get(std::uint32_t{});
   if (t == "float" || t == "float32") return get(float{});
   return get(double{});
+}
+
+/// A list item (a vertex index) as an integer; NaN or out-of-range values are an InputError
+/// (casting them would be undefined behaviour).
+std::int64_t listItem(double v, const std::string& path, const std::string& element) {
+  if (!(v >= -9.0e18 && v <= 9.0e18)) throw InputError(path + ": bad PLY list value in element '" + element + "'");
+  return static_cast<std::int64_t>(v);
+}
+
+/// A declared element count that the rest of the file cannot hold is refused before anything
+/// is allocated for it: every row takes at least one byte (binary) or one character (ascii).
+void checkCount(const PlyElement& e, std::size_t bytes_left, const std::string& path) {
+  const std::size_t per_row = std::max<std::size_t>(1, e.properties.size());
+  if (e.count > bytes_left / per_row)
+    throw InputError(path + ": PLY element '" + e.name + "' declares " + std::to_string(e.count) +
+                     " rows, more than the file holds (truncated or corrupt)");
 }
 
 }  // namespace
@@ -109,6 +126,7 @@ PlyFile parsePly(const std::string& path) {
   if (ply.format == "ascii") {
     std::istringstream in(data.substr(body));
     for (auto& e : ply.elements) {
+      checkCount(e, data.size() - body, path);
       const std::size_t ns = e.scalarCount();
       e.values.resize(e.count * ns);
       bool has_list = false;
@@ -121,11 +139,12 @@ PlyFile parsePly(const std::string& path) {
           if (p.is_list) {
             double c;
             if (!(in >> c)) throw InputError(path + ": PLY data truncated in element '" + e.name + "' row " + std::to_string(r));
+            if (!(c >= 0 && c <= 1e6)) throw InputError(path + ": bad PLY list length in element '" + e.name + "'");
             std::vector<std::int64_t> items(static_cast<std::size_t>(c));
             for (auto& it : items) {
               double v;
               if (!(in >> v)) throw InputError(path + ": PLY data truncated in element '" + e.name + "' row " + std::to_string(r));
-              it = static_cast<std::int64_t>(v);
+              it = listItem(v, path, e.name);
             }
             if (first_list) e.lists[r] = std::move(items);
             first_list = false;
@@ -145,6 +164,7 @@ PlyFile parsePly(const std::string& path) {
                          std::to_string(e.count));
     };
     for (auto& e : ply.elements) {
+      checkCount(e, data.size() - std::min(pos, data.size()), path);
       const std::size_t ns = e.scalarCount();
       e.values.resize(e.count * ns);
       bool has_list = false;
@@ -159,12 +179,12 @@ PlyFile parsePly(const std::string& path) {
             need(cs, e, r);
             const double cd = readBinary(data.data() + pos, p.count_type);
             pos += cs;
-            if (cd < 0 || cd > 1e6) throw InputError(path + ": bad PLY list length in element '" + e.name + "'");
+            if (!(cd >= 0 && cd <= 1e6)) throw InputError(path + ": bad PLY list length in element '" + e.name + "'");
             const auto c = static_cast<std::size_t>(cd);
             need(c * is, e, r);
             std::vector<std::int64_t> items(c);
             for (auto& it : items) {
-              it = static_cast<std::int64_t>(readBinary(data.data() + pos, p.type));
+              it = listItem(readBinary(data.data() + pos, p.type), path, e.name);
               pos += is;
             }
             if (first_list) e.lists[r] = std::move(items);

@@ -1,0 +1,203 @@
+// The `poegrasp` binary on bad input and faults: exit 2 with one line naming what and where, 1 for
+// an internal error, 130 for an interrupt, never a signal; outputs all or nothing; the same seed
+// gives the same grasps whatever the thread count.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "robust_util.hpp"
+
+using namespace poegrasp::robust;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> planArgs(const std::string& out, std::vector<std::string> extra = {}, std::string model = "") {
+  const Fixture& f = fixture();
+  if (model.empty()) model = f.model;
+  std::vector<std::string> a{"plan", "--model", model, "--cloud", f.cloud, "--out", out, "--threads", "1"};
+  for (const auto& s : quickPlanArgs()) a.push_back(s);
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+/// No temporary files of writeFileAtomic or probes left behind in `dir`.
+void expectNoLeftovers(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_THAT(e.path().filename().string(), ::testing::Not(::testing::StartsWith("."))) << "left behind: " << e.path();
+}
+
+}  // namespace
+
+TEST(Cli, MissingInputFilesNameTheFile) {
+  const std::string d = freshDir("missing");
+  EXPECT_TRUE(isInputError(runCli({"plan", "--model", d + "/nomodel.json", "--cloud", fixture().cloud, "--out", d + "/g.json"}),
+                           {d + "/nomodel.json", "no such file"}));
+  EXPECT_TRUE(isInputError(runCli({"plan", "--model", fixture().model, "--cloud", d + "/none.pcd", "--out", d + "/g.json"}),
+                           {d + "/none.pcd"}));
+  EXPECT_TRUE(isInputError(runCli({"features", "--cloud", d + "/none.ply", "--out", d + "/f.pcd"}), {d + "/none.ply"}));
+}
+
+TEST(Cli, GarbageAndTruncatedFilesNameTheFile) {
+  const std::string d = freshDir("garbage");
+  writeText(d + "/garbage.pcd", "this is not a point cloud\n\x01\x02");
+  EXPECT_TRUE(isInputError(runCli({"features", "--cloud", d + "/garbage.pcd", "--out", d + "/f.pcd"}), {d + "/garbage.pcd"}));
+  const std::string model = readText(fixture().model);
+  writeText(d + "/cut.json", model.substr(0, model.size() / 2));
+  EXPECT_TRUE(isInputError(runCli(planArgs(d + "/g.json", {}, d + "/cut.json")), {d + "/cut.json", "truncated"}));
+  const std::string cloud = readText(fixture().cloud);
+  writeText(d + "/cut.pcd", cloud.substr(0, cloud.size() / 2));
+  EXPECT_TRUE(isInputError(runCli({"features", "--cloud", d + "/cut.pcd", "--out", d + "/f.pcd"}), {d + "/cut.pcd"}));
+  EXPECT_FALSE(fs::exists(d + "/g.json"));
+  EXPECT_FALSE(fs::exists(d + "/f.pcd"));
+  expectNoLeftovers(d);
+}
+
+TEST(Cli, TooFewPointsNamesTheCount) {
+  const std::string d = freshDir("few");
+  writeText(d + "/few.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n0 0 0\n0.01 0 0\n0 0.01 0\n");
+  EXPECT_TRUE(isInputError(runCli({"features", "--cloud", d + "/few.pcd", "--out", d + "/f.pcd"}), {"3 points"}));
+}
+
+TEST(Cli, CloudInMillimetresIsWarnedAbout) {
+  const std::string d = freshDir("mm");
+  // The fixture cloud scaled to millimetres, as ascii PCD.
+  const RunResult conv = runCli({"features", "--cloud", fixture().cloud, "--out", d + "/m.pcd", "--radius", "0.02"});
+  ASSERT_EQ(conv.exit_code, 0) << conv.output;
+  std::string pcd = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 400\nHEIGHT 1\n"
+                    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 400\nDATA ascii\n";
+  for (int i = 0; i < 400; ++i) pcd += std::to_string(i % 20 * 5) + " " + std::to_string(i / 20 * 5) + " 0\n";
+  writeText(d + "/mm.pcd", pcd);
+  const RunResult r = runCli({"features", "--cloud", d + "/mm.pcd", "--out", d + "/f.pcd", "--radius", "0.2"});
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_THAT(r.output, HasSubstr(d + "/mm.pcd: the cloud spans 95 m"));
+  EXPECT_THAT(r.output, HasSubstr("millimetres"));
+}
+
+TEST(Cli, MisspeltConfigKeyNamesTheKey) {
+  const std::string d = freshDir("misspelt");
+  EXPECT_TRUE(isInputError(runCli(planArgs(d + "/g.json", {"--set", "planner.params.initial_candidate=300"})),
+                           {"initial_candidate"}));
+  writeText(d + "/cfg.yaml", "poegrasp_config: 1\ncomponents:\n  hand:\n    class: urdf_hand\n    parms: {}\n");
+  EXPECT_TRUE(isInputError(runCli({"plan", "--model", fixture().model, "--cloud", fixture().cloud, "--config",
+                                   d + "/cfg.yaml", "--out", d + "/g.json"}),
+                           {d + "/cfg.yaml:5", "parms"}));
+}
+
+TEST(Cli, MissingPluginDirectoryIsNamed) {
+  EXPECT_TRUE(isInputError(runCli({"--plugin-path", "/nonexistent/plugins", "plugins"}), {"/nonexistent/plugins"}));
+  EXPECT_TRUE(isInputError(runCli({"plugins"}, {"POEGRASP_PLUGIN_PATH=/nonexistent/env_plugins"}),
+                           {"/nonexistent/env_plugins"}));
+}
+
+TEST(Cli, UnwritableOutputIsRefusedBeforePlanning) {
+  const std::string d = freshDir("unwritable");
+  EXPECT_TRUE(isInputError(runCli(planArgs(d + "/no/such/dir/g.json")), {d + "/no/such/dir", "does not exist"}));
+  writeText(d + "/file", "x");
+  EXPECT_TRUE(isInputError(runCli(planArgs(d + "/file/g.json")), {d + "/file", "does not exist"}));
+  // /proc refuses new files even to root (permissions would not stop root).
+  EXPECT_TRUE(isInputError(runCli(planArgs("/proc/g.json")), {"/proc/g.json", "cannot write"}));
+  EXPECT_TRUE(isInputError(runCli({"features", "--cloud", fixture().cloud, "--out", "/proc/f.pcd"}), {"/proc/f.pcd"}));
+  EXPECT_TRUE(isInputError(runCli(planArgs(d)), {d, "is a directory"}));
+}
+
+TEST(Cli, ModelLearnedForAnotherHandIsRefused) {
+  const std::string d = freshDir("otherhand");
+  auto j = nlohmann::json::parse(readText(fixture().model));
+  j["hand"]["name"] = "gripper";
+  writeText(d + "/other.json", j.dump());
+  EXPECT_TRUE(isInputError(runCli(planArgs(d + "/g.json", {}, d + "/other.json")),
+                           {d + "/other.json", "learned for hand 'gripper'"}));
+}
+
+TEST(Cli, BadArgumentsExit2) {
+  const RunResult r = runCli({"plan", "--threads", "0", "--model", "m", "--cloud", "c", "--out", "o"});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_EQ(runCli({"no-such-command"}).exit_code, 2);
+}
+
+TEST(Cli, PluginThatThrowsIsAnInternalErrorExit1) {
+  const std::string d = freshDir("internal");
+  writeText(d + "/cfg.yaml", "poegrasp_config: 1\ncomponents:\n  planner:\n    class: test_throws_runtime\n");
+  const RunResult r = runCli({"--plugin-path", POEGRASP_TEST_PLUGIN_DIR, "plan", "--model", fixture().model, "--cloud",
+                              fixture().cloud, "--config", d + "/cfg.yaml", "--out", d + "/g.json"});
+  EXPECT_EQ(r.signal, 0);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("poegrasp: internal error: "));
+  EXPECT_THAT(r.output, HasSubstr("boom"));
+}
+
+TEST(Cli, EnormousCloudIsDownsampledAndSaidSo) {
+  // 2.1 million points of a flat 1 m x 1 m patch (binary PCD, 25 MB): above the 2 million limit.
+  const std::string d = freshDir("enormous");
+  const int n = 1450;
+  std::string pcd = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + std::to_string(n * n) +
+                    "\nHEIGHT 1\nVIEWPOINT 0 0 1 1 0 0 0\nPOINTS " + std::to_string(n * n) + "\nDATA binary\n";
+  std::string body(static_cast<std::size_t>(n) * n * 12, '\0');
+  float* p = reinterpret_cast<float*>(body.data());
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      *p++ = static_cast<float>(i) / n;
+      *p++ = static_cast<float>(k) / n;
+      *p++ = 0.0f;
+    }
+  writeText(d + "/big.pcd", pcd + body);
+  const RunResult r = runCli({"features", "--cloud", d + "/big.pcd", "--out", d + "/f.pcd", "--radius", "0.01",
+                              "--threads", "2"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(d + "/big.pcd: 2102500 points, more than the limit of 2000000: voxel-downsampled"));
+  fs::remove(d + "/big.pcd");
+}
+
+TEST(Cli, InterruptedPlanExits130AndKeepsTheOldOutput) {
+  const std::string d = freshDir("interrupt");
+  const std::string out = d + "/g.json";
+  writeText(out, "old grasps\n");
+  // A plan with the default preset takes seconds after the features stage: the signal arrives
+  // while the planner runs, and the check after it stops the run before anything is written.
+  Child c({"plan", "--model", fixture().model, "--cloud", fixture().cloud, "--out", out, "--threads", "1"});
+  ASSERT_TRUE(c.waitForLine("features:"));
+  c.signal(SIGINT);
+  const RunResult r = c.wait();
+  EXPECT_EQ(r.signal, 0) << r.output;
+  EXPECT_EQ(r.exit_code, 130) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("poegrasp: interrupted"));
+  EXPECT_EQ(readText(out), "old grasps\n");
+  expectNoLeftovers(d);
+}
+
+TEST(Cli, SecondInterruptExits130AtOnce) {
+  const std::string d = freshDir("interrupt2");
+  Child c({"plan", "--model", fixture().model, "--cloud", fixture().cloud, "--out", d + "/g.json", "--threads", "1"});
+  ASSERT_TRUE(c.waitForLine("features:"));
+  c.signal(SIGINT);
+  ASSERT_TRUE(c.waitForLine("again to quit now"));
+  c.signal(SIGINT);
+  const RunResult r = c.wait();
+  EXPECT_EQ(r.signal, 0) << r.output;
+  EXPECT_EQ(r.exit_code, 130) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/g.json"));
+}
+
+TEST(Cli, SameSeedSameGraspsWhateverTheThreadCount) {
+  const std::string d = freshDir("threads");
+  auto run = [&](const std::string& threads, const std::string& out) {
+    std::vector<std::string> a = planArgs(out, {"--seed", "3"});
+    for (std::size_t i = 0; i + 1 < a.size(); ++i)
+      if (a[i] == "--threads") a[i + 1] = threads;
+    const RunResult r = runCli(a);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(readText(out));
+  };
+  const auto one = run("1", d + "/t1.json"), two = run("2", d + "/t2.json");
+  ASSERT_FALSE(one.at("grasps").empty());
+  // Bit for bit: the JSON numbers are printed with round-trip precision.
+  EXPECT_EQ(one.at("grasps").dump(), two.at("grasps").dump());
+  EXPECT_EQ(one.at("candidates"), two.at("candidates"));
+}
