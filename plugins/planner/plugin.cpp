@@ -13,6 +13,8 @@ poegrasp::ParamSchema schema() {
   s.addInt("query_kernels", 5000).range(1, 1e6).withDoc("K_Q per query density (Table 1)");
   s.addDouble("query_cutoff", 12.0).range(1, 700)
       .withDoc("query density kernels more than this below their peak (log) are ignored, fast path and reference alike");
+  s.addBool("normalised_densities", false)
+      .withDoc("query densities as normalised densities (Eq. 21) instead of peak-1 kernels (the original; see docs/inference.md)");
   s.addInt("initial_candidates", 50000).range(1, 1e7).withDoc("seed grasps, total over all grasp types (Table 1)");
   s.addString("bandwidth", "silverman").oneOf({"silverman", "fixed"})
       .withDoc("query density position bandwidth: Silverman's rule (Sec. 4.1) or the contact model's sigma_p");
@@ -31,6 +33,7 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.query.num_kernels = static_cast<int>(p.getInt("query_kernels"));
   o.query.silverman = p.getString("bandwidth") == "silverman";
   o.query.cutoff = p.getDouble("query_cutoff");
+  o.query.normalised = p.getBool("normalised_densities");
   o.initial_candidates = static_cast<int>(p.getInt("initial_candidates"));
   o.objective.normalisation = p.getString("normalisation") == "paper" ? poegrasp::ObjectiveOptions::Normalisation::Paper
                                                                       : poegrasp::ObjectiveOptions::Normalisation::Additive;

@@ -10,9 +10,12 @@ using namespace poegrasp;
 
 namespace {
 
-// A query density whose single kernel sits exactly at `s`: log Q(s) is its peak value, the same
-// for every link, so a type's L_Q is that value times its number of densities.
-QueryDensity densityAt(int link, const Pose& s) { return QueryDensity(link, {s}, {1.0}, 0.005, 200.0, 25.0); }
+// A query density whose single kernel sits 3 mm from `s`: log Q(s) = -(3 mm)^2 / (2 sigma^2) =
+// -0.18 with peak-1 kernels, the same for every link, so a type's log L_Q is that value times
+// its number of densities.
+QueryDensity densityAt(int link, const Pose& s) {
+  return QueryDensity(link, {Pose(s.p + Vec3(0.003, 0, 0), s.q)}, {1.0}, 0.005, 200.0, 25.0);
+}
 
 }  // namespace
 
@@ -55,9 +58,10 @@ TEST(Normalisation, Eq26RanksATypeWithFewerLinksFairly) {
   }
   objective.evaluateSelection(g);
   const double per_link = g[0].log_contact / 2.0;
-  EXPECT_NEAR(g[1].log_contact, 4.0 * per_link, 1e-9);  // both at each density's peak
-  // Unnormalised (Eq. 23) the two types differ by two links' worth of log density ...
-  EXPECT_GT(std::abs(g[1].log_likelihood - g[0].log_likelihood), 1.0);
+  EXPECT_NEAR(per_link, -0.18, 1e-9);
+  EXPECT_NEAR(g[1].log_contact, 4.0 * per_link, 1e-9);
+  // Unnormalised (Eq. 23) the four-link type is worse by two links' worth of log density ...
+  EXPECT_NEAR(g[1].log_likelihood - g[0].log_likelihood, 2.0 * per_link, 1e-9);
   // ... Eq. 26 raises L_Q to N_max / N_g and the two equally good grasps rank equally.
   EXPECT_NEAR(g[0].log_normalised, g[1].log_normalised, 1e-9);
   // Moving one link of the four-link type off its density must now rank it below.

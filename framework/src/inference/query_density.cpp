@@ -18,7 +18,7 @@ void QueryDensityOptions::validate() const {
 }
 
 QueryDensity::QueryDensity(int link, std::vector<Pose> kernels, std::vector<double> raw_weights, double sigma_p,
-                           double kappa, double cutoff)
+                           double kappa, double cutoff, bool normalised)
     : link_(link), poses_(std::move(kernels)), weights_(std::move(raw_weights)), sigma_p_(sigma_p), kappa_(kappa),
       cutoff_(cutoff) {
   if (poses_.size() != weights_.size() || poses_.empty()) throw InternalError("query density: bad kernel arrays");
@@ -34,7 +34,8 @@ QueryDensity::QueryDensity(int link, std::vector<Pose> kernels, std::vector<doub
     acc += weights_[j];
     cumulative_[j] = acc;
   }
-  log_norm_ = -3.0 * (std::log(sigma_p_) + 0.5 * std::log(2.0 * M_PI)) + logVmfC4(kappa_) + kappa_ - std::log(2.0);
+  log_norm_ = normalised ? -3.0 * (std::log(sigma_p_) + 0.5 * std::log(2.0 * M_PI)) + logVmfC4(kappa_) + kappa_ - std::log(2.0)
+                         : 0.0;
   floor_log_ = log_norm_ - std::log(static_cast<double>(poses_.size())) - cutoff_;
   buildGrid();
 }
@@ -208,7 +209,8 @@ QueryDensity buildQueryDensity(const ContactModel& model, const FeatureCloud& ob
     const double nn = static_cast<double>(poses.size());
     sigma_p = std::clamp(std::pow(4.0 / 5.0, 1.0 / 7.0) * std::pow(nn, -1.0 / 7.0) * sd, o.sigma_p_min, o.sigma_p_max);
   }
-  return QueryDensity(model.link(), std::move(poses), std::move(weights), sigma_p, model.bandwidth().kappa_q, o.cutoff);
+  return QueryDensity(model.link(), std::move(poses), std::move(weights), sigma_p, model.bandwidth().kappa_q, o.cutoff,
+                      o.normalised);
 }
 
 }  // namespace poegrasp

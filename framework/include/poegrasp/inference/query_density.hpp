@@ -26,6 +26,13 @@ struct QueryDensityOptions {
   /// position radius from 7.1 to 4.9 sigma_p and the orientation cone from 58 to 40 degrees
   /// (docs/performance.md).
   double cutoff = 12.0;
+  /// Evaluate Q_i as a normalised density (Eq. 21 with N_3 and C_4), or with kernels of peak 1
+  /// like the original code (default). In metres a normalised 5 mm kernel peaks near e^13, so
+  /// log Q > 0 and Eq. 26's exponent N_max / N_g would then favour the types with fewer links;
+  /// with peak-1 kernels log Q <= 0 and, as Sec. 6 says, the likelihood falls as links are added,
+  /// which is what Eq. 26 corrects. Only cross-type comparisons change: within a type the two
+  /// differ by a constant.
+  bool normalised = false;
   int max_retries = 100;        ///< re-draws of (v, r) when r matches no model feature
   int max_widenings = 10;       ///< then the curvature bandwidth is doubled, up to this many times
   /// Bandwidth of the object model O(v, r) (Eq. 9) used for sampling test features.
@@ -40,7 +47,7 @@ class QueryDensity {
   QueryDensity() = default;
   /// Kernels with raw weights (Alg. 1's w_ij = M_i(r)); normalised here, the raw sum kept.
   QueryDensity(int link, std::vector<Pose> kernels, std::vector<double> raw_weights, double sigma_p, double kappa,
-               double cutoff);
+               double cutoff, bool normalised = false);
 
   int link() const { return link_; }
   std::size_t size() const { return poses_.size(); }
@@ -50,7 +57,8 @@ class QueryDensity {
   double sigmaP() const { return sigma_p_; }
   double kappa() const { return kappa_; }
 
-  /// log Q_i(s), Eq. 21, over the kernels within the cut-off (k-d tree). Never -inf: a pose
+  /// log Q_i(s), Eq. 21 (normalised, or with peak-1 kernels: QueryDensityOptions::normalised),
+  /// over the kernels within the cut-off (k-d tree). Never -inf: a pose
   /// farther than the cut-off from every kernel gets floorLog().
   double logDensity(const Pose& s) const;
   /// The same quantity by brute force over every kernel (the reference of the fast path).
