@@ -88,7 +88,13 @@ void checkPcdHeader(const std::string& path) {
     throw InputError(path + ": not a readable PCD file (DATA '" + data + "')");
   if (fields.empty() || sizes.size() != fields.size() || types != fields.size() || (!counts.empty() && counts.size() != fields.size()))
     throw InputError(path + ": not a readable PCD file (FIELDS, SIZE, TYPE and COUNT disagree)");
-  if (width < 0 || height < 1) throw InputError(path + ": not a readable PCD file (bad WIDTH/HEIGHT)");
+  // Bounds before any product: a corrupt header must not overflow (fuzzing found WIDTH 2^63-1).
+  constexpr long long kMaxPoints = 1000000000LL;
+  if (width < 0 || height < 1 || width > kMaxPoints || height > kMaxPoints || width * height > kMaxPoints ||
+      points > kMaxPoints)
+    throw InputError(path + ": not a readable PCD file (bad WIDTH/HEIGHT/POINTS, or more than 1e9 points)");
+  for (int c : counts)
+    if (c > 1000000) throw InputError(path + ": not a readable PCD file (COUNT " + std::to_string(c) + ")");
   if (points < 0) points = width * height;
   if (points != width * height) throw InputError(path + ": not a readable PCD file (POINTS != WIDTH * HEIGHT)");
   if (points == 0) throw InputError(path + ": point cloud is empty (0 points)");
