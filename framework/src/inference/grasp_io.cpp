@@ -80,11 +80,15 @@ GraspsFile loadGrasps(const std::string& path) {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(path + ": not a grasps file (JSON parse error at byte " + std::to_string(e.byte) + ")");
+  } catch (const json::exception& e) {
+    // Not only syntax errors: a number too large for a double is out_of_range (found by fuzzing).
+    throw InputError(path + ": not a grasps file (" + std::string(e.what()) + ")");
   }
-  if (!j.is_object() || j.value("format", "") != "poegrasp-grasps")
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != "poegrasp-grasps")
     throw InputError(path + ": not a poegrasp grasps file (no \"format\": \"poegrasp-grasps\")");
-  if (j.value("version", -1) != GraspsFile::kVersion)
-    throw InputError(path + ": grasps file version " + std::to_string(j.value("version", -1)) + ", this poegrasp reads " +
+  const int version = j.contains("version") && j["version"].is_number_integer() ? j["version"].get<int>() : -1;
+  if (version != GraspsFile::kVersion)
+    throw InputError(path + ": grasps file version " + std::to_string(version) + ", this poegrasp reads " +
                      std::to_string(GraspsFile::kVersion));
   GraspsFile f;
   try {

@@ -104,10 +104,14 @@ ModelFile loadModel(const std::string& path) {
   } catch (const json::parse_error& e) {
     throw InputError(path + ": not a poegrasp model file (JSON parse error at byte " + std::to_string(e.byte) +
                      (text.size() > 0 && e.byte >= text.size() ? ", file truncated?" : "") + ")");
+  } catch (const json::exception& e) {
+    // Not only syntax errors: a number too large for a double is out_of_range (found by fuzzing).
+    throw InputError(path + ": not a poegrasp model file (" + std::string(e.what()) + ")");
   }
-  if (!j.is_object() || j.value("format", "") != "poegrasp-model")
+  // Typed look-ups that cannot throw on a field of the wrong type (fuzzing habits).
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != "poegrasp-model")
     throw InputError(path + ": not a poegrasp model file (no \"format\": \"poegrasp-model\")");
-  const int version = j.value("version", -1);
+  const int version = j.contains("version") && j["version"].is_number_integer() ? j["version"].get<int>() : -1;
   if (version != ModelFile::kVersion)
     throw InputError(path + ": model file version " + std::to_string(version) + ", this poegrasp reads version " +
                      std::to_string(ModelFile::kVersion) + " (learn the model again)");
