@@ -72,8 +72,10 @@ TEST(FuzzCorpus, EverySeedLoads) {
 }
 
 TEST(FuzzRegressions, EveryFindingIsAnInputErrorNamingTheFile) {
+  int n = 0;
   for (const auto& [name, read] : readers())
     for (const auto& f : filesUnder(fs::path(POEGRASP_REGRESSION_DIR) / name)) {
+      ++n;
       try {
         read(f.string());
         ADD_FAILURE() << f << ": no InputError";
@@ -83,4 +85,7 @@ TEST(FuzzRegressions, EveryFindingIsAnInputErrorNamingTheFile) {
         ADD_FAILURE() << f << ": " << typeid(e).name() << " instead of an InputError: " << e.what();
       }
     }
+  // The findings of the fuzzing runs in docs/robustness.md: PCD header overflow, JSON number
+  // overflow in a model file and in a grasps file.
+  EXPECT_GE(n, 3);
 }
