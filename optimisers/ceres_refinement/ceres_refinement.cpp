@@ -59,13 +59,7 @@ OptimiserReport CeresRefinement::optimise(const Objective& objective, std::vecto
   OptimiserReport report;
   report.name = "ceres_refinement";
   report.candidates_in = grasps.size();
-  objective.evaluateLikelihood(grasps);
-  std::vector<std::size_t> order(grasps.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return grasps[a].log_likelihood > grasps[b].log_likelihood; });
-  if (options_.max_candidates > 0 && order.size() > static_cast<std::size_t>(options_.max_candidates))
-    order.resize(static_cast<std::size_t>(options_.max_candidates));
+  const std::vector<std::size_t> order = refinementOrder(objective, grasps, options_.max_candidates);
   std::atomic<std::size_t> evaluations{0};
   const Hand& hand = *objective.scene().hand;
   objective.parallelFor(order.size(), [&](std::size_t b, std::size_t e) {

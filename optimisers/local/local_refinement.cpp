@@ -46,6 +46,17 @@ Grasp LocalParameterisation::apply(const double* x) const {
   return g;
 }
 
+std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector<Grasp>& grasps, int max_candidates) {
+  objective.evaluateLikelihood(grasps);
+  std::vector<std::size_t> order(grasps.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return grasps[a].log_likelihood > grasps[b].log_likelihood; });
+  if (max_candidates > 0 && order.size() > static_cast<std::size_t>(max_candidates))
+    order.resize(static_cast<std::size_t>(max_candidates));
+  return order;
+}
+
 double logLikelihoodOf(const Objective& objective, Grasp& g) {
   std::vector<Grasp> one{g};
   objective.evaluateLikelihood(one);

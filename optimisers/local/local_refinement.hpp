@@ -30,6 +30,10 @@ class LocalParameterisation {
   std::vector<double> lower_, upper_;
 };
 
+/// Evaluates Eq. 23 for every grasp and returns the indices of those to refine: all, or the
+/// best `max_candidates` (> 0), best first (ties keep their order).
+std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector<Grasp>& grasps, int max_candidates);
+
 /// log L (Eq. 23) of one grasp, through the objective's experts.
 double logLikelihoodOf(const Objective& objective, Grasp& g);
 
