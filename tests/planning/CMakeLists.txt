@@ -6,4 +6,6 @@ poegrasp_add_test(test_planning SOURCES test_normalisation.cpp test_transfer.cpp
   ${_p}/experts/collision/collision_expert.cpp ${_p}/optimisers/simulated_annealing/simulated_annealing.cpp)
 target_include_directories(test_planning PRIVATE ${_p})
 poegrasp_add_test(test_presets SOURCES test_presets.cpp)
+poegrasp_add_test(test_optimisers SOURCES test_optimisers.cpp)
+add_dependencies(test_optimisers poegrasp)
 add_dependencies(test_presets poegrasp)
