@@ -126,7 +126,9 @@ void applyDepthNoise(DepthImage& img, const DepthNoise& nz, double fx, Rng& rng)
 
 PointCloud depthToCloud(const DepthImage& img, const Pose& cam, const CameraIntrinsics& k, double table_threshold, int view) {
   PointCloud c;
-  c.viewpoints = {cam.p};
+  // Every index up to `view` names this camera, so that the cloud is valid on its own (the points
+  // carry index `view`; ASan found viewpointOf() reading past a one-entry list here).
+  c.viewpoints.assign(static_cast<std::size_t>(std::max(0, view)) + 1, cam.p);
   const Mat3 r = cam.rotation();
   for (int v = 0; v < img.height; ++v)
     for (int u = 0; u < img.width; ++u) {
@@ -162,13 +164,17 @@ ScanResult scanMesh(const TriangleMesh& mesh, double yaw, const ScanOptions& o, 
       res.dropped_sparse += part.size();
       continue;
     }
-    // Normals within the view, before merging (reference-parameters.md).
+    // Normals within the view, before merging (reference-parameters.md), oriented towards this
+    // view's camera; the view index is restored for the points that remain.
+    part.view.clear();
+    part.viewpoints = {cam.p};
     try {
       res.dropped_sparse += estimateNormals(part, o.normal_radius, o.normal_min_neighbours, false);
     } catch (const InputError&) {
       res.dropped_sparse += part.size();
       continue;
     }
+    part.view.assign(part.points.size(), v);
     res.cloud.points.insert(res.cloud.points.end(), part.points.begin(), part.points.end());
     res.cloud.normals.insert(res.cloud.normals.end(), part.normals.begin(), part.normals.end());
     res.cloud.view.insert(res.cloud.view.end(), part.view.begin(), part.view.end());
