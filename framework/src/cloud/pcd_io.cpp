@@ -12,6 +12,7 @@
 
 #include "cloud_table.hpp"
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/io.hpp"
 
 namespace poegrasp::detail {
 
@@ -191,35 +192,20 @@ void writePcdTable(const std::string& path, const CloudTable& t, PcdEncoding enc
   Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   if (t.has_viewpoint) origin.head<3>() = t.viewpoint.cast<float>();
   const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw InputError(path + ": output directory '" + dir.string() + "' does not exist");
-  static std::atomic<unsigned> counter{0};
-  const fs::path tmp =
-      dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++));
-  pcl::PCDWriter w;
-  int rc = -1;
-  try {
-    switch (encoding) {
-      case PcdEncoding::Ascii: rc = w.writeASCII(tmp.string(), c, origin, orientation, 8); break;
-      case PcdEncoding::Binary: rc = w.writeBinary(tmp.string(), c, origin, orientation); break;
-      case PcdEncoding::BinaryCompressed: rc = w.writeBinaryCompressed(tmp.string(), c, origin, orientation); break;
+  writeFileAtomicAt(path, [&](const std::string& tmp) {
+    pcl::PCDWriter w;
+    int rc = -1;
+    try {
+      switch (encoding) {
+        case PcdEncoding::Ascii: rc = w.writeASCII(tmp, c, origin, orientation, 8); break;
+        case PcdEncoding::Binary: rc = w.writeBinary(tmp, c, origin, orientation); break;
+        case PcdEncoding::BinaryCompressed: rc = w.writeBinaryCompressed(tmp, c, origin, orientation); break;
+      }
+    } catch (const std::exception& e) {
+      throw InputError(path + ": cannot write PCD (" + e.what() + ")");
     }
-  } catch (const std::exception& e) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot write PCD (" + e.what() + ")");
-  }
-  if (rc < 0) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot write PCD file");
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(path + ": cannot replace file (" + ec.message() + ")");
-  }
+    if (rc < 0) throw InputError(path + ": cannot write PCD file");
+  });
 }
 
 }  // namespace poegrasp::detail

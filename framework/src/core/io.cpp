@@ -27,7 +27,7 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+void writeFileAtomicAt(const std::string& path, const std::function<void(const std::string&)>& writer) {
   namespace fs = std::filesystem;
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -36,28 +36,27 @@ void writeFileAtomic(const std::string& path, const std::function<void(std::ostr
   static std::atomic<unsigned> counter{0};
   const fs::path tmp = dir / ("." + target.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
                               std::to_string(counter++));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write to '" + dir.string() + "' (" + std::strerror(errno) + ")");
-    try {
-      writer(out);
-    } catch (...) {
-      out.close();
-      fs::remove(tmp, ec);
-      throw;
-    }
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      throw InputError(path + ": write failed (disk full?)");
-    }
+  try {
+    writer(tmp.string());
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
   }
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
     throw InputError(path + ": cannot replace file (" + ec.message() + ")");
   }
+}
+
+void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  writeFileAtomicAt(path, [&](const std::string& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write to its directory (" + std::strerror(errno) + ")");
+    writer(out);
+    out.flush();
+    if (!out) throw InputError(path + ": write failed (disk full?)");
+  });
 }
 
 void writeFileAtomic(const std::string& path, const std::string& content) {

@@ -17,6 +17,10 @@ void writeFileAtomic(const std::string& path, const std::string& content);
 /// Same, with a writer callback that streams into the temporary file.
 void writeFileAtomic(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
+/// Same, for writers that need a file name (a library that opens the file itself): `writer`
+/// writes the whole file at the temporary path it is given, which then replaces `path`.
+void writeFileAtomicAt(const std::string& path, const std::function<void(const std::string& temporary)>& writer);
+
 /// Lower-case extension without the dot ("pcd", "stl"); empty if none.
 std::string fileExtension(const std::string& path);
 
