@@ -40,76 +40,133 @@ std::vector<std::vector<Vec3>> linkTestPoints(const HandDescription& d) {
 // Depth of x behind the tangent plane of feature f (> 0 inside).
 inline double depthBehind(const SurfaceFeature& f, const Vec3& n, const Vec3& x) { return (f.p - x).dot(n); }
 
-// A dense uniform grid (cell = search radius) in CSR form over the features' bounding box: a
-// query scans the 3 x 3 x 3 cells around it clipped to the box, with no hashing. Ties on the
-// distance go to the smaller index, exactly as the brute-force reference does.
-class Grid {
+// Nearest-feature lists on a fine grid (exact, CSR form). A point x has as nearest feature
+// (within the search radius r) one of the features its cell lists: for a cell of centre c and
+// half-diagonal e whose nearest feature is at distance d0 from c, the nearest feature f* of any x
+// in the cell satisfies |f* - x| <= |f0 - x| <= d0 + e, hence |f* - c| <= d0 + 2e; and a feature
+// within r of x is within r + e of c. So the list {f : |f - c| <= min(d0 + 2e, r + e)} (ascending
+// ids) holds every possible answer, and scanning it with the reference's rule (strictly nearer
+// wins, ties to the smaller id, nothing at r or beyond) gives the reference's answer. Cells of
+// r / 5 keep the lists short (a few tens of features on a scanned surface); points outside the
+// grid (the features' box grown by r) have no feature within r.
+class NearestGrid {
  public:
-  Grid(const std::vector<SurfaceFeature>& f, double cell) : inv_(1.0 / cell) {
-    lo_ = Vec3::Constant(std::numeric_limits<double>::infinity());
-    Vec3 hi = -lo_;
+  NearestGrid(const std::vector<SurfaceFeature>& f, const std::vector<Vec3>& normals, double r) : r_(r) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const auto& x : f) {
-      lo_ = lo_.cwiseMin(x.p);
+      lo = lo.cwiseMin(x.p);
       hi = hi.cwiseMax(x.p);
     }
-    if (f.empty()) lo_ = hi = Vec3::Zero();
-    for (int a = 0; a < 3; ++a) n_[a] = std::max<long>(1, static_cast<long>(std::floor((hi[a] - lo_[a]) * inv_)) + 1);
-    const std::size_t cells = static_cast<std::size_t>(n_[0] * n_[1] * n_[2]);
-    start_.assign(cells + 1, 0);
+    if (f.empty()) lo = hi = Vec3::Zero();
+    lo_ = lo - Vec3::Constant(r);
+    const Vec3 extent = (hi - lo) + Vec3::Constant(2.0 * r);
+    // At most ~2 million cells: an object larger than the table top gets coarser cells.
+    double cell = r / 5.0;
+    cell = std::max(cell, std::cbrt(extent.prod() / 2.0e6));
+    inv_ = 1.0 / cell;
+    for (int a = 0; a < 3; ++a) n_[a] = std::max<long>(1, static_cast<long>(std::ceil(extent[a] * inv_)));
+    const double e = 0.5 * std::sqrt(3.0) * cell;
+    // Coarse bins of side r + e: the features within r + e of a cell centre lie in the 27 bins
+    // around it.
+    const double big = r + e, inv_big = 1.0 / big;
+    long m[3];
+    for (int a = 0; a < 3; ++a) m[a] = std::max<long>(1, static_cast<long>(std::ceil(extent[a] * inv_big)));
+    auto bin = [&](const Vec3& p, int a) {
+      return std::clamp(static_cast<long>(std::floor((p[a] - lo_[a]) * inv_big)), 0L, m[a] - 1);
+    };
+    std::vector<std::uint32_t> bstart(static_cast<std::size_t>(m[0] * m[1] * m[2]) + 1, 0), bids(f.size());
     std::vector<std::size_t> of(f.size());
     for (std::size_t i = 0; i < f.size(); ++i) {
-      of[i] = index(clampCell(f[i].p, 0), clampCell(f[i].p, 1), clampCell(f[i].p, 2));
-      ++start_[of[i] + 1];
+      of[i] = static_cast<std::size_t>((bin(f[i].p, 0) * m[1] + bin(f[i].p, 1)) * m[2] + bin(f[i].p, 2));
+      ++bstart[of[i] + 1];
     }
-    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
-    ids_.resize(f.size());
-    pts_.resize(f.size());
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < f.size(); ++i) {  // ascending ids within each cell
-      const std::uint32_t at = fill[of[i]]++;
-      ids_[at] = static_cast<std::uint32_t>(i);
-      pts_[at] = f[i].p;
+    for (std::size_t c = 0; c + 1 < bstart.size(); ++c) bstart[c + 1] += bstart[c];
+    {
+      std::vector<std::uint32_t> fill(bstart.begin(), bstart.end() - 1);
+      for (std::size_t i = 0; i < f.size(); ++i) bids[fill[of[i]]++] = static_cast<std::uint32_t>(i);
     }
+    const std::size_t cells = static_cast<std::size_t>(n_[0] * n_[1] * n_[2]);
+    start_.assign(cells + 1, 0);
+    std::vector<std::pair<double, std::uint32_t>> near;
+    for (long i = 0; i < n_[0]; ++i)
+      for (long j = 0; j < n_[1]; ++j)
+        for (long k = 0; k < n_[2]; ++k) {
+          const Vec3 c = lo_ + cell * Vec3(i + 0.5, j + 0.5, k + 0.5);
+          near.clear();
+          double d0 = std::numeric_limits<double>::infinity();
+          const long bi = bin(c, 0), bj = bin(c, 1), bk = bin(c, 2);
+          for (long x = std::max(0L, bi - 1); x <= std::min(m[0] - 1, bi + 1); ++x)
+            for (long y = std::max(0L, bj - 1); y <= std::min(m[1] - 1, bj + 1); ++y)
+              for (long z = std::max(0L, bk - 1); z <= std::min(m[2] - 1, bk + 1); ++z) {
+                const std::size_t b = static_cast<std::size_t>((x * m[1] + y) * m[2] + z);
+                for (std::uint32_t t = bstart[b]; t < bstart[b + 1]; ++t) {
+                  const double d = (f[bids[t]].p - c).norm();
+                  if (d <= big) {
+                    near.emplace_back(d, bids[t]);
+                    d0 = std::min(d0, d);
+                  }
+                }
+              }
+          const double keep = std::min(d0 + 2.0 * e, big);
+          const std::size_t before = ids_.size();
+          for (const auto& [d, id] : near)
+            if (d <= keep) ids_.push_back(id);
+          std::sort(ids_.begin() + static_cast<std::ptrdiff_t>(before), ids_.end());
+          start_[index(i, j, k) + 1] = static_cast<std::uint32_t>(ids_.size());
+          // A cell is free when every point of it lies in front of the tangent plane of every
+          // listed feature (depth is linear in x: its 8 corners suffice). The margin keeps
+          // rounding from ever turning a reference depth above 0 into a free cell.
+          bool is_free = true;
+          for (std::size_t t = before; t < ids_.size() && is_free; ++t)
+            for (int corner = 0; corner < 8 && is_free; ++corner) {
+              const Vec3 x = lo_ + cell * Vec3(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1));
+              if (depthBehind(f[ids_[t]], normals[ids_[t]], x) > -1e-9) is_free = false;
+            }
+          free_.push_back(is_free ? 1 : 0);
+        }
+    pts_.resize(ids_.size());
+    for (std::size_t t = 0; t < ids_.size(); ++t) pts_[t] = f[ids_[t]].p;
   }
-  // Nearest feature within r (r <= cell) of x; -1 if none.
-  long nearest(const Vec3& x, double r) const {
-    long c0[3], c1[3];
+  // True where no point of x's cell can be behind the tangent plane of its nearest feature
+  // (depth <= 0 for every x in it), or x is outside the grid: no penetration to look for.
+  bool isFree(const Vec3& x) const {
+    long c[3];
     for (int a = 0; a < 3; ++a) {
       const double cf = std::floor((x[a] - lo_[a]) * inv_);
-      if (!(cf >= -2.0 && cf <= static_cast<double>(n_[a]) + 1.0)) return -1;  // far outside (or NaN)
-      const long c = static_cast<long>(cf);
-      c0[a] = std::max(0L, c - 1);
-      c1[a] = std::min(n_[a] - 1, c + 1);
-      if (c0[a] > c1[a]) return -1;  // more than one cell outside the box: nothing within r
+      if (!(cf >= 0.0 && cf < static_cast<double>(n_[a]))) return true;
+      c[a] = static_cast<long>(cf);
     }
-    double best = r * r;
+    return free_[index(c[0], c[1], c[2])] != 0;
+  }
+  // Nearest feature strictly within r of x (ties to the smaller id); -1 if none.
+  long nearest(const Vec3& x) const {
+    long c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double cf = std::floor((x[a] - lo_[a]) * inv_);
+      if (!(cf >= 0.0 && cf < static_cast<double>(n_[a]))) return -1;  // outside the grid (or NaN)
+      c[a] = static_cast<long>(cf);
+    }
+    const std::size_t cell = index(c[0], c[1], c[2]);
+    double best = r_ * r_;
     long arg = -1;
-    for (long i = c0[0]; i <= c1[0]; ++i)
-      for (long j = c0[1]; j <= c1[1]; ++j) {
-        const std::size_t row = index(i, j, 0);
-        const std::uint32_t b = start_[row + static_cast<std::size_t>(c0[2])], e = start_[row + static_cast<std::size_t>(c1[2]) + 1];
-        for (std::uint32_t k = b; k < e; ++k) {
-          const double d2 = (pts_[k] - x).squaredNorm();
-          const long id = ids_[k];
-          if (d2 < best || (d2 == best && id < arg)) {
-            best = d2;
-            arg = id;
-          }
-        }
+    for (std::uint32_t t = start_[cell]; t < start_[cell + 1]; ++t) {
+      const double d2 = (pts_[t] - x).squaredNorm();
+      if (d2 < best) {  // ids ascend within a list: the first of equal distances is the smallest id
+        best = d2;
+        arg = ids_[t];
       }
+    }
     return arg;
   }
 
  private:
-  long clampCell(const Vec3& p, int a) const {
-    return std::clamp(static_cast<long>(std::floor((p[a] - lo_[a]) * inv_)), 0L, n_[a] - 1);
-  }
   std::size_t index(long i, long j, long k) const { return static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k); }
-  double inv_;
+  double r_, inv_;
   Vec3 lo_;
   long n_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, ids_;
   std::vector<Vec3> pts_;
+  std::vector<std::uint8_t> free_;  // per cell, z fastest (index())
 };
 
 class PreparedCollision : public PreparedExpert {
@@ -120,7 +177,7 @@ class PreparedCollision : public PreparedExpert {
                                                           static_cast<std::size_t>(o.max_points));
     for (std::size_t i = 0; i < all.size(); i += step) features_.push_back(all[i]);
     for (const auto& f : features_) normals_.push_back(f.normal());
-    grid_ = std::make_unique<Grid>(features_, o.search_radius);
+    grid_ = std::make_unique<NearestGrid>(features_, normals_, o.search_radius);
     points_ = linkTestPoints(scene.hand->description());
     links_ = static_cast<std::size_t>(scene.hand->description().numLinks());
   }
@@ -144,7 +201,8 @@ class PreparedCollision : public PreparedExpert {
             }
           }
         } else {
-          id = grid_->nearest(x, o_.search_radius);
+          if (grid_->isFree(x)) continue;  // depth <= 0 there: cannot raise the deepest (>= 0)
+          id = grid_->nearest(x);
         }
         if (id >= 0)
           deepest = std::max(deepest, depthBehind(features_[static_cast<std::size_t>(id)], normals_[static_cast<std::size_t>(id)], x));
@@ -161,7 +219,7 @@ class PreparedCollision : public PreparedExpert {
   CollisionExpertOptions o_;
   std::vector<SurfaceFeature> features_;
   std::vector<Vec3> normals_;
-  std::unique_ptr<Grid> grid_;
+  std::unique_ptr<NearestGrid> grid_;
   std::vector<std::vector<Vec3>> points_;
   std::size_t links_ = 0;
 };

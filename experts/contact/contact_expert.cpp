@@ -25,14 +25,17 @@ class PreparedContact : public PreparedExpert {
   void run(const ExpertBatch& b, double* out, bool reference) const {
     const auto& dens = scene_.densities[static_cast<std::size_t>(b.type)];
     const auto& off = offsets_[static_cast<std::size_t>(b.type)];
-    for (std::size_t k = 0; k < b.size; ++k) {
-      const Pose* poses = b.link_poses + k * links_;
-      double s = 0.0;
-      for (std::size_t i = 0; i < dens.size(); ++i) {
-        const Pose& p = poses[static_cast<std::size_t>(dens[i].link())];
-        s += off[i] + (reference ? dens[i].logDensityReference(p) : dens[i].logDensity(p));
+    // Link-major: one query density's kernels (a few hundred kB) stay in cache across the whole
+    // batch instead of all of a type's densities being streamed for every candidate. Each
+    // candidate still adds its links in ascending order, so the sums are the same as
+    // candidate-major ones, bit for bit.
+    std::fill(out, out + b.size, 0.0);
+    for (std::size_t i = 0; i < dens.size(); ++i) {
+      const std::size_t link = static_cast<std::size_t>(dens[i].link());
+      for (std::size_t k = 0; k < b.size; ++k) {
+        const Pose& p = b.link_poses[k * links_ + link];
+        out[k] += off[i] + (reference ? dens[i].logDensityReference(p) : dens[i].logDensity(p));
       }
-      out[k] = s;
     }
   }
   const PlanningScene& scene_;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "poegrasp/math/fast_exp.hpp"
 #include "poegrasp/math/kernels.hpp"
 
 using namespace poegrasp;
@@ -98,4 +99,19 @@ TEST(Kernels, LogSumExpIsStable) {
   const double a[3] = {-1000.0, -1000.0, -1e308};
   EXPECT_NEAR(logSumExp(a, 3), -1000.0 + std::log(2.0), 1e-9);
   EXPECT_EQ(logSumExp(a, 0), -std::numeric_limits<double>::infinity());
+}
+
+// The inline exp of the query-density hot loop against std::exp over the range it serves
+// (exponents of kernel terms: log weight - d2, from about -700 to 0).
+TEST(FastExp, MatchesStdExpToAFewUlp) {
+  double worst = 0.0;
+  for (int i = 0; i <= 200000; ++i) {
+    const double x = -707.0 * i / 200000.0;
+    const double ref = std::exp(x), got = poegrasp::expNonPositive(x);
+    worst = std::max(worst, std::abs(got - ref) / ref);
+  }
+  EXPECT_LT(worst, 1e-15);  // a few ulp (1 ulp = 1.1e-16 relative)
+  EXPECT_EQ(poegrasp::expNonPositive(0.0), 1.0);
+  EXPECT_EQ(poegrasp::expNonPositive(-800.0), 0.0);
+  EXPECT_EQ(poegrasp::expNonPositive(std::nan("")), 0.0);
 }

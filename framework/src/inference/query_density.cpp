@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/math/fast_exp.hpp"
 
 namespace poegrasp {
 
@@ -89,14 +90,25 @@ void QueryDensity::buildGrid() {
 
 // log Q(s) over the kernels passing the cut-off d2 = |dp|^2 / (2 sigma^2) + kappa (1 - |q.q'|)
 // <= cutoff: all of them (kAll, the reference) or those of the grid cells within the position
-// radius of s (the same set: a kernel outside those cells fails the position term alone). The sum runs relative
-// to the largest term seen so far: one pass, no overflow.
+// radius of s (the same set: a kernel outside those cells fails the position term alone). Both
+// visit the kernels in the same (sorted) order. The terms w_j e^{-d2} are summed directly: the
+// weights are normalised (log w_j <= 0) and d2 <= cutoff, so no term overflows and only the
+// placeholder weights of Alg. 1's failed samples (1e-300) can underflow. The fast path
+// collects the terms' exponents and sums them in blocks with the inline expNonPositive (a few
+// ulp from std::exp, which the reference keeps: test_fast_paths bounds the difference).
 template <bool kAll>
 double QueryDensity::evaluate(const Pose& s) const {
   const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
   const double x = s.p.x(), y = s.p.y(), z = s.p.z();
   const double w = s.q.w(), qx = s.q.x(), qy = s.q.y(), qz = s.q.z();
-  double mx = -1e300, sum = 0.0;
+  constexpr int kBlock = 64;
+  double exponents[kBlock];
+  int pending = 0;
+  double sum = 0.0;
+  auto flush = [&] {
+    for (int i = 0; i < pending; ++i) sum += kAll ? std::exp(exponents[i]) : expNonPositive(exponents[i]);
+    pending = 0;
+  };
   auto scan = [&](std::uint32_t begin, std::uint32_t end) {
     for (std::uint32_t j = begin; j < end; ++j) {
       const double dx = px_[j] - x, dy = py_[j] - y, dz = pz_[j] - z;
@@ -105,13 +117,8 @@ double QueryDensity::evaluate(const Pose& s) const {
       const double dot = std::abs(qw_[j] * w + qx_[j] * qx + qy_[j] * qy + qz_[j] * qz);
       const double d2 = dp + kappa_ * (1.0 - std::min(1.0, dot));
       if (d2 > cutoff_) continue;
-      const double t = lw_[j] - d2;
-      if (t > mx) {
-        sum = sum * std::exp(mx - t) + 1.0;
-        mx = t;
-      } else {
-        sum += std::exp(t - mx);
-      }
+      exponents[pending++] = lw_[j] - d2;
+      if (pending == kBlock) flush();
     }
   };
   if (kAll) {
@@ -143,8 +150,9 @@ double QueryDensity::evaluate(const Pose& s) const {
       }
     }
   }
-  if (sum == 0.0) return floor_log_;
-  return std::max(floor_log_, log_norm_ + mx + std::log(sum));
+  flush();
+  if (!(sum > 0.0)) return floor_log_;
+  return std::max(floor_log_, log_norm_ + std::log(sum));
 }
 
 double QueryDensity::logDensity(const Pose& s) const { return evaluate<false>(s); }
