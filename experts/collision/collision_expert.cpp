@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/inference/approach.hpp"
 
 namespace poegrasp::experts {
 
@@ -12,6 +13,17 @@ void CollisionExpertOptions::validate() const {
   if (!(rate >= 0 && rate <= 1000)) throw InputError("collision expert 'rate': must be in [0, 1000] 1/m");
   if (!(search_radius > 0 && search_radius <= 0.1)) throw InputError("collision expert 'search_radius': must be in (0, 0.1] m");
   if (max_points < 100 || max_points > 10000000) throw InputError("collision expert 'max_points': must be in [100, 1e7]");
+  if (approach_weights.size() != approach_points.size() || approach_inflation.size() != approach_points.size())
+    throw InputError("collision expert 'approach_points', 'approach_weights', 'approach_inflation': need the same length (got " +
+                     std::to_string(approach_points.size()) + ", " + std::to_string(approach_weights.size()) + ", " +
+                     std::to_string(approach_inflation.size()) + ")");
+  for (std::size_t i = 0; i < approach_points.size(); ++i) {
+    if (!(approach_points[i] > 0 && approach_points[i] <= 1))
+      throw InputError("collision expert 'approach_points': each must be in (0, 1] (0 is the grasp itself, always checked)");
+    if (!(approach_weights[i] >= 0 && approach_weights[i] <= 100)) throw InputError("collision expert 'approach_weights': each must be in [0, 100]");
+    if (!(approach_inflation[i] >= 0 && approach_inflation[i] <= 0.05))
+      throw InputError("collision expert 'approach_inflation': each must be in [0, 0.05] m");
+  }
 }
 
 CollisionExpert::CollisionExpert(CollisionExpertOptions options) : options_(options) { options_.validate(); }
@@ -113,30 +125,31 @@ class NearestGrid {
             if (d <= keep) ids_.push_back(id);
           std::sort(ids_.begin() + static_cast<std::ptrdiff_t>(before), ids_.end());
           start_[index(i, j, k) + 1] = static_cast<std::uint32_t>(ids_.size());
-          // A cell is free when every point of it lies in front of the tangent plane of every
-          // listed feature (depth is linear in x: its 8 corners suffice). The margin keeps
-          // rounding from ever turning a reference depth above 0 into a free cell.
-          bool is_free = true;
-          for (std::size_t t = before; t < ids_.size() && is_free; ++t)
-            for (int corner = 0; corner < 8 && is_free; ++corner) {
+          // The largest depth behind any listed feature's tangent plane over the cell (linear
+          // in x: the 8 corners bound it); -inf for an empty list.
+          double bound = -std::numeric_limits<double>::infinity();
+          for (std::size_t t = before; t < ids_.size(); ++t)
+            for (int corner = 0; corner < 8; ++corner) {
               const Vec3 x = lo_ + cell * Vec3(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1));
-              if (depthBehind(f[ids_[t]], normals[ids_[t]], x) > -1e-9) is_free = false;
+              bound = std::max(bound, depthBehind(f[ids_[t]], normals[ids_[t]], x));
             }
-          free_.push_back(is_free ? 1 : 0);
+          bound_.push_back(bound);
         }
     pts_.resize(ids_.size());
     for (std::size_t t = 0; t < ids_.size(); ++t) pts_[t] = f[ids_[t]].p;
   }
-  // True where no point of x's cell can be behind the tangent plane of its nearest feature
-  // (depth <= 0 for every x in it), or x is outside the grid: no penetration to look for.
-  bool isFree(const Vec3& x) const {
+  // True where no point of x's cell can be deeper than -inflation behind the tangent plane of
+  // its nearest feature (the depth is linear in x, so the cell's 8 corners bound it), or x is
+  // outside the grid: nothing to look for. The margin keeps rounding from ever skipping a
+  // point whose reference depth would count.
+  bool isFree(const Vec3& x, double inflation) const {
     long c[3];
     for (int a = 0; a < 3; ++a) {
       const double cf = std::floor((x[a] - lo_[a]) * inv_);
       if (!(cf >= 0.0 && cf < static_cast<double>(n_[a]))) return true;
       c[a] = static_cast<long>(cf);
     }
-    return free_[index(c[0], c[1], c[2])] != 0;
+    return bound_[index(c[0], c[1], c[2])] + inflation < -1e-9;
   }
   // Nearest feature strictly within r of x (ties to the smaller id); -1 if none.
   long nearest(const Vec3& x) const {
@@ -166,7 +179,7 @@ class NearestGrid {
   long n_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, ids_;
   std::vector<Vec3> pts_;
-  std::vector<std::uint8_t> free_;  // per cell, z fastest (index())
+  std::vector<double> bound_;  // per cell (index()): the largest depth any point of it can have
 };
 
 class PreparedCollision : public PreparedExpert {
@@ -185,7 +198,9 @@ class PreparedCollision : public PreparedExpert {
   void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true); }
 
  private:
-  double depth(const Pose* poses, bool reference) const {
+  // The deepest penetration (>= 0) of the links, inflated by `inflation` (a point counts as
+  // depth + inflation behind the tangent plane of its nearest feature within the search radius).
+  double depth(const Pose* poses, double inflation, bool reference) const {
     double deepest = 0.0;
     for (std::size_t l = 0; l < links_; ++l)
       for (const Vec3& local : points_[l]) {
@@ -201,18 +216,31 @@ class PreparedCollision : public PreparedExpert {
             }
           }
         } else {
-          if (grid_->isFree(x)) continue;  // depth <= 0 there: cannot raise the deepest (>= 0)
+          if (grid_->isFree(x, inflation)) continue;  // cannot raise the deepest (>= 0) from there
           id = grid_->nearest(x);
         }
         if (id >= 0)
-          deepest = std::max(deepest, depthBehind(features_[static_cast<std::size_t>(id)], normals_[static_cast<std::size_t>(id)], x));
+          deepest = std::max(deepest, inflation + depthBehind(features_[static_cast<std::size_t>(id)],
+                                                              normals_[static_cast<std::size_t>(id)], x));
       }
     return deepest;
   }
   void run(const ExpertBatch& b, double* out, bool reference) const {
+    const GraspTypeModel& type = scene_.model->types[static_cast<std::size_t>(b.type)];
+    const Hand& hand = *scene_.hand;
+    std::vector<Pose> path_poses;
     for (std::size_t k = 0; k < b.size; ++k) {
-      const double d = depth(b.link_poses + k * links_, reference);
-      out[k] = -std::expm1(o_.rate * d);  // log W = -(e^{rate d} - 1): 0 without penetration
+      // Eq. 24-25 at the grasp: log W = -(e^{rate d} - 1), 0 without penetration.
+      double log_w = -std::expm1(o_.rate * depth(b.link_poses + k * links_, 0.0, reference));
+      // The same along the approach path, weighted, with inflated links (the original's checks).
+      for (std::size_t c = 0; c < o_.approach_points.size(); ++c) {
+        if (o_.approach_weights[c] == 0.0) continue;
+        const Waypoint w = transferredPathPoint(hand, type, b.grasps[k], o_.approach_points[c]);
+        hand.forwardKinematics(w.wrist, w.joints, path_poses);
+        const double d = depth(path_poses.data(), o_.approach_inflation[c], reference);
+        if (d > 0) log_w -= o_.approach_weights[c] * std::expm1(o_.rate * d);
+      }
+      out[k] = log_w;
     }
   }
   const PlanningScene& scene_;

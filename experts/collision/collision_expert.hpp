@@ -13,6 +13,15 @@ struct CollisionExpertOptions {
   double rate = 100.0;          ///< 1/m: log W = -weight * (exp(rate * depth) - 1), [0, 1000]
   double search_radius = 0.02;  ///< m: nearest-feature search radius for the inside test, (0, 0.1]
   int max_points = 15000;       ///< object points used (subsampled evenly above this), [100, 1e7]
+  /// Checks along the transferred approach path, as the original does (reference-parameters.md:
+  /// four points of the path with weights 0.1, 0.2, 0.5, 1 and the links inflated by 0, 0, 5 and
+  /// 10 mm): fractions of the path from the grasp (0) to the pre-grasp (1), a weight and an
+  /// inflation (m) each. The original's path distances -1, -2, -4, -7 become 1/7, 2/7, 4/7, 1.
+  /// log W adds -weight (exp(rate (depth + inflation)) - 1) per point whose inflated links
+  /// penetrate. Empty lists: the grasp pose only (Eq. 24-25 as the paper writes them).
+  std::vector<double> approach_points{1.0 / 7.0, 2.0 / 7.0, 4.0 / 7.0, 1.0};
+  std::vector<double> approach_weights{0.1, 0.2, 0.5, 1.0};
+  std::vector<double> approach_inflation{0.0, 0.0, 0.005, 0.01};
   void validate() const;
 };
 

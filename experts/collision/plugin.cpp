@@ -8,6 +8,11 @@ poegrasp::ParamSchema schema() {
   s.addDouble("rate", 100.0).range(0, 1000).withUnit("1/m").withDoc("log W = -(exp(rate * depth) - 1)");
   s.addDouble("search_radius", 0.02).range(1e-4, 0.1).withUnit("m").withDoc("nearest-feature radius of the inside test");
   s.addInt("max_points", 15000).range(100, 1e7).withDoc("object points used (evenly subsampled above this)");
+  const poegrasp::experts::CollisionExpertOptions d;
+  s.addDoubleList("approach_points", d.approach_points)
+      .withDoc("approach-path checks: fractions of the path from the grasp (0) to the pre-grasp (1); [] checks the grasp only");
+  s.addDoubleList("approach_weights", d.approach_weights).withDoc("weight of each approach check");
+  s.addDoubleList("approach_inflation", d.approach_inflation).withUnit("m").withDoc("link inflation at each approach check");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
@@ -15,6 +20,9 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.rate = p.getDouble("rate");
   o.search_radius = p.getDouble("search_radius");
   o.max_points = static_cast<int>(p.getInt("max_points"));
+  o.approach_points = p.getDoubleList("approach_points");
+  o.approach_weights = p.getDoubleList("approach_weights");
+  o.approach_inflation = p.getDoubleList("approach_inflation");
   return std::make_shared<poegrasp::experts::CollisionExpert>(o);
 }
 }  // namespace

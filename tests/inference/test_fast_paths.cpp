@@ -12,6 +12,7 @@
 #include "experts/contact/contact_expert.hpp"
 #include "optimisers/simulated_annealing/simulated_annealing.hpp"
 #include "poegrasp/camera/depth_camera.hpp"
+#include "poegrasp/core/error.hpp"
 #include "poegrasp/features/surface_features.hpp"
 #include "poegrasp/hand/urdf_hand.hpp"
 #include "poegrasp/inference/planner.hpp"
@@ -245,4 +246,54 @@ TEST(CollisionFast, GridEqualsBruteForcePenetration) {
     penetrating += ref[i] < 0;
   }
   EXPECT_GT(penetrating, 10);  // the test exercises real penetrations
+}
+
+// The approach checks (the original's four path points with inflated links) only ever add a
+// penalty, and they do catch seeds whose grasp pose is clear but whose approach is not.
+TEST(CollisionFast, ApproachChecksOnlyAddPenaltiesAndCatchSome) {
+  const Fixture& f = fixture();
+  PlanningScene scene;
+  scene.hand = f.hand;
+  scene.model = f.model;
+  scene.features = f.features;
+  experts::CollisionExpertOptions grasp_only;
+  grasp_only.approach_points.clear();
+  grasp_only.approach_weights.clear();
+  grasp_only.approach_inflation.clear();
+  const auto with_path = experts::CollisionExpert().prepare(scene);
+  const auto without = experts::CollisionExpert(grasp_only).prepare(scene);
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene full = planner.buildScene(f.model, f.features, 3);
+  std::vector<Grasp> g = planner.seedGrasps(full, 400, 9);
+  std::vector<Pose> poses, one;
+  for (const Grasp& x : g) {
+    f.hand->forwardKinematics(x.wrist, x.joints, one);
+    poses.insert(poses.end(), one.begin(), one.end());
+  }
+  ExpertBatch b{0, g.data(), g.size(), poses.data()};
+  std::vector<double> a(g.size()), c(g.size()), ref(g.size());
+  with_path->evaluate(b, a.data());
+  without->evaluate(b, c.data());
+  with_path->evaluateReference(b, ref.data());
+  int caught = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_EQ(a[i], ref[i]);  // the inflated free-cell bound skips nothing the reference counts
+    EXPECT_LE(a[i], c[i]);
+    caught += c[i] == 0.0 && a[i] < 0.0;
+  }
+  EXPECT_GT(caught, 0) << "no seed with a clear grasp pose but a colliding approach";
+}
+
+TEST(CollisionFast, ApproachListsMustMatch) {
+  experts::CollisionExpertOptions o;
+  o.approach_weights.pop_back();
+  try {
+    experts::CollisionExpert e(o);
+    FAIL() << "mismatched approach lists accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("approach_weights"), std::string::npos);
+  }
+  o = {};
+  o.approach_points[0] = 0.0;
+  EXPECT_THROW(experts::CollisionExpert{o}, InputError);
 }

@@ -7,6 +7,7 @@
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/log.hpp"
+#include "poegrasp/inference/approach.hpp"
 
 namespace poegrasp {
 
@@ -95,18 +96,7 @@ std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, st
 }
 
 std::vector<Waypoint> Planner::approachPath(const GraspTypeModel& type, const Grasp& g) const {
-  std::vector<Waypoint> path;
-  if (type.path.empty()) return {Waypoint{g.wrist, g.joints}};
-  const Waypoint& demo_grasp = type.path.back();
-  const Pose rel_base = demo_grasp.wrist.inverse();
-  for (const Waypoint& w : type.path) {
-    Waypoint out;
-    out.wrist = g.wrist * (rel_base * w.wrist);
-    out.joints = hand_->clampAndCouple(g.joints + (w.joints - demo_grasp.joints));
-    path.push_back(out);
-  }
-  path.back() = Waypoint{g.wrist, g.joints};
-  return path;
+  return transferredApproach(*hand_, type, g);
 }
 
 std::vector<Grasp> clusterGrasps(const std::vector<Grasp>& ranked, double position, double angle, std::size_t max_output) {

@@ -1,0 +1,26 @@
+// The approach path of a transferred grasp (Sec. 4.2: the seed copies the demonstrated approach):
+// each demonstrated waypoint moved rigidly with the grasp, the wrist kept at its pose relative to
+// the demonstrated grasp wrist and the joints at their offset from the demonstrated grasp
+// configuration. Shared by the planner's output and the collision expert's approach checks.
+#pragma once
+#include <vector>
+
+#include "poegrasp/hand/hand.hpp"
+#include "poegrasp/inference/grasp.hpp"
+#include "poegrasp/learning/grasp_model.hpp"
+
+namespace poegrasp {
+
+/// Waypoint k (0 = pre-grasp) of the transferred path of g; the last one is g itself.
+Waypoint transferredWaypoint(const Hand& hand, const GraspTypeModel& type, const Grasp& g, std::size_t k);
+/// The whole transferred path, pre-grasp first, g last ({g} when the type has no path).
+std::vector<Waypoint> transferredApproach(const Hand& hand, const GraspTypeModel& type, const Grasp& g);
+
+}  // namespace poegrasp
+
+namespace poegrasp {
+/// The transferred path at a fraction of its length in waypoints: 0 is the grasp, 1 the
+/// pre-grasp; between waypoints the wrist is interpolated (position linearly, orientation by
+/// slerp) and the joints linearly, then clamped and coupled.
+Waypoint transferredPathPoint(const Hand& hand, const GraspTypeModel& type, const Grasp& g, double fraction);
+}  // namespace poegrasp
