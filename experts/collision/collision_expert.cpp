@@ -192,6 +192,13 @@ class PreparedCollision : public PreparedExpert {
     for (const auto& f : features_) normals_.push_back(f.normal());
     grid_ = std::make_unique<NearestGrid>(features_, normals_, o.search_radius);
     points_ = linkTestPoints(scene.hand->description());
+    // The approach checks use the pieces' vertices only: the inflation they apply covers the
+    // faces between them, and the path is checked four times per candidate.
+    const HandDescription& hd = scene.hand->description();
+    vertices_.resize(static_cast<std::size_t>(hd.numLinks()));
+    for (int l = 0; l < hd.numLinks(); ++l)
+      for (const auto& piece : hd.links[static_cast<std::size_t>(l)].collision)
+        for (const Vec3& v : piece.vertices) vertices_[static_cast<std::size_t>(l)].push_back(v);
     links_ = static_cast<std::size_t>(scene.hand->description().numLinks());
   }
   void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false); }
@@ -200,11 +207,15 @@ class PreparedCollision : public PreparedExpert {
  private:
   // The deepest penetration (>= 0) of the links, inflated by `inflation` (a point counts as
   // depth + inflation behind the tangent plane of its nearest feature within the search radius).
-  double depth(const Pose* poses, double inflation, bool reference) const {
+  // With `table`, a point below the table top counts as deep as it is below it (the grasp pose
+  // itself is checked against the table by the planner, which drops such grasps).
+  double depth(const Pose* poses, const std::vector<std::vector<Vec3>>& points, double inflation, bool reference,
+               bool table = false) const {
     double deepest = 0.0;
     for (std::size_t l = 0; l < links_; ++l)
-      for (const Vec3& local : points_[l]) {
+      for (const Vec3& local : points[l]) {
         const Vec3 x = poses[l].transform(local);
+        if (table) deepest = std::max(deepest, inflation + scene_.table_height - x.z());
         long id = -1;
         if (reference) {
           double best = o_.search_radius * o_.search_radius;
@@ -231,13 +242,14 @@ class PreparedCollision : public PreparedExpert {
     std::vector<Pose> path_poses;
     for (std::size_t k = 0; k < b.size; ++k) {
       // Eq. 24-25 at the grasp: log W = -(e^{rate d} - 1), 0 without penetration.
-      double log_w = -std::expm1(o_.rate * depth(b.link_poses + k * links_, 0.0, reference));
-      // The same along the approach path, weighted, with inflated links (the original's checks).
+      double log_w = -std::expm1(o_.rate * depth(b.link_poses + k * links_, points_, 0.0, reference));
+      // The same along the approach path, weighted, with inflated links (the original's checks),
+      // and against the table: a pre-grasp through the table cannot be executed either.
       for (std::size_t c = 0; c < o_.approach_points.size(); ++c) {
         if (o_.approach_weights[c] == 0.0) continue;
         const Waypoint w = transferredPathPoint(hand, type, b.grasps[k], o_.approach_points[c]);
         hand.forwardKinematics(w.wrist, w.joints, path_poses);
-        const double d = depth(path_poses.data(), o_.approach_inflation[c], reference);
+        const double d = depth(path_poses.data(), vertices_, o_.approach_inflation[c], reference, true);
         if (d > 0) log_w -= o_.approach_weights[c] * std::expm1(o_.rate * d);
       }
       out[k] = log_w;
@@ -248,7 +260,7 @@ class PreparedCollision : public PreparedExpert {
   std::vector<SurfaceFeature> features_;
   std::vector<Vec3> normals_;
   std::unique_ptr<NearestGrid> grid_;
-  std::vector<std::vector<Vec3>> points_;
+  std::vector<std::vector<Vec3>> points_, vertices_;
   std::size_t links_ = 0;
 };
 
