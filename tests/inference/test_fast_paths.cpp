@@ -15,6 +15,7 @@
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/features/surface_features.hpp"
 #include "poegrasp/hand/urdf_hand.hpp"
+#include "poegrasp/inference/approach.hpp"
 #include "poegrasp/inference/planner.hpp"
 #include "poegrasp/inference/query_density.hpp"
 #include "poegrasp/learning/configuration_model.hpp"
@@ -296,4 +297,25 @@ TEST(CollisionFast, ApproachListsMustMatch) {
   o = {};
   o.approach_points[0] = 0.0;
   EXPECT_THROW(experts::CollisionExpert{o}, InputError);
+}
+
+// The path points the approach checks use lie on the transferred path the planner returns:
+// fraction 1 is its pre-grasp, 0 the grasp, and a waypoint's own fraction gives that waypoint.
+TEST(CollisionFast, PathPointsLieOnTheTransferredApproach) {
+  const Fixture& f = fixture();
+  const GraspTypeModel& type = f.model->types.at(0);
+  ASSERT_GE(type.path.size(), 3u);
+  Grasp g;
+  g.wrist = Pose(Vec3(0.1, -0.2, 0.3), Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized())));
+  g.joints = type.configuration.grasp();
+  const std::vector<Waypoint> path = transferredApproach(*f.hand, type, g);
+  ASSERT_EQ(path.size(), type.path.size());
+  const std::size_t n = path.size() - 1;
+  for (std::size_t k = 0; k <= n; ++k) {
+    const Waypoint w = transferredPathPoint(*f.hand, type, g, static_cast<double>(n - k) / n);
+    EXPECT_LT((w.wrist.p - path[k].wrist.p).norm(), 1e-12) << k;
+    EXPECT_LT(quatAngle(w.wrist.q, path[k].wrist.q), 1e-7) << k;
+    EXPECT_LT((w.joints - path[k].joints).norm(), 1e-12) << k;
+  }
+  EXPECT_EQ((path.back().wrist.p - g.wrist.p).norm(), 0.0);
 }
