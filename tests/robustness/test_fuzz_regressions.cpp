@@ -86,6 +86,8 @@ TEST(FuzzRegressions, EveryFindingIsAnInputErrorNamingTheFile) {
       }
     }
   // The findings of the fuzzing runs in docs/robustness.md: PCD header overflow, JSON number
-  // overflow in a model file and in a grasps file.
-  EXPECT_GE(n, 3);
+  // overflow in a model file and in a grasps file (first run); a carriage-return line in a PCD
+  // header, PCD data that starts with a header keyword, a PCD field outside the point, a PCD COUNT
+  // that overflows an int (second run; the first two also kept unminimised).
+  EXPECT_GE(n, 9);
 }

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +38,47 @@ double readField(const std::uint8_t* p, std::uint8_t type) {
   }
 }
 
+std::size_t fieldBytes(std::uint8_t type) {
+  switch (type) {
+    case pcl::PCLPointField::INT8:
+    case pcl::PCLPointField::UINT8: return 1;
+    case pcl::PCLPointField::INT16:
+    case pcl::PCLPointField::UINT16: return 2;
+    case pcl::PCLPointField::INT32:
+    case pcl::PCLPointField::UINT32:
+    case pcl::PCLPointField::FLOAT32: return 4;
+    case pcl::PCLPointField::FLOAT64: return 8;
+    default: return 0;  // readField reads nothing for other types
+  }
+}
+
+/// PCL's header parser does not stop at DATA: it goes on reading lines, skipping empty ones,
+/// comments and VERSION, and takes one that starts with a header keyword as part of the header.
+/// Data (binary or ascii) that starts like "FIELDS ..." redefines the fields after the checks
+/// below and PCL reads out of bounds (SIGSEGV, or a string of 100 TB: found by fuzzing). Such a
+/// file is refused; `in` is left where the data starts.
+void checkPcdDataStart(std::ifstream& in, const std::string& path, int line_no) {
+  static const char* const kKeywords[] = {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT",
+                                          "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  const std::streamoff data_start = in.tellg();
+  std::string line;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::istringstream ls(line);
+    std::string token;
+    ls >> token;  // PCL compares the first token's prefix with each keyword
+    if (token.rfind('#', 0) == 0 || token.rfind("VERSION", 0) == 0) continue;
+    for (const char* kw : kKeywords)
+      if (token.rfind(kw, 0) == 0)
+        throw InputError(path + ":" + std::to_string(line_no) + ": the data after DATA starts with the header keyword " +
+                         kw + ": not a readable PCD file");
+    break;
+  }
+  in.clear();
+  in.seekg(data_start);
+}
+
 /// PCL's reader crashes on some malformed headers: check the header (and the binary payload size)
 /// ourselves first, so that a bad file is an InputError naming the problem.
 void checkPcdHeader(const std::string& path) {
@@ -44,21 +87,35 @@ void checkPcdHeader(const std::string& path) {
   std::string line;
   std::vector<std::string> fields;
   std::vector<int> sizes, counts;
-  std::size_t types = 0;
+  std::vector<std::string> types;
   long long width = -1, height = 1, points = -1;
   std::string data;
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
+    // PCL's header ends at a line holding only a carriage return (a blank line with a Windows line
+    // end): it would read a different header from the one checked here, and without FIELDS it
+    // crashes (SIGSEGV, found by fuzzing).
+    if (line == "\r")
+      throw InputError(path + ":" + std::to_string(line_no) +
+                       ": blank line with a carriage return in the header: not a readable PCD file (remove the line)");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ls(line);
     std::string kw;
     ls >> kw;
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    // Every token must be an int: `ls >> x` stops quietly at one that overflows, and a COUNT of
+    // 1e50 then passed as "no COUNT line" while PCL made it a 4 GB point (found by fuzzing).
     auto ints = [&](std::vector<int>& v) {
-      int x;
-      while (ls >> x) v.push_back(x);
+      std::string tok;
+      while (ls >> tok) {
+        int x = 0;
+        const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), x);
+        if (ec != std::errc() || end != tok.data() + tok.size())
+          throw InputError(where + kw + ": '" + tok.substr(0, 24) + "' is not an integer: not a readable PCD file");
+        v.push_back(x);
+      }
     };
     if (kw == "VERSION" || kw == "VIEWPOINT") continue;
     if (kw == "FIELDS") {
@@ -68,7 +125,7 @@ void checkPcdHeader(const std::string& path) {
       ints(sizes);
     } else if (kw == "TYPE") {
       std::string t;
-      while (ls >> t) ++types;
+      while (ls >> t) types.push_back(t);
     } else if (kw == "COUNT") {
       ints(counts);
     } else if (kw == "WIDTH") {
@@ -85,9 +142,10 @@ void checkPcdHeader(const std::string& path) {
     }
   }
   if (data.empty()) throw InputError(path + ": not a readable PCD file (no DATA line)");
+  checkPcdDataStart(in, path, line_no);
   if (data != "ascii" && data != "binary" && data != "binary_compressed")
     throw InputError(path + ": not a readable PCD file (DATA '" + data + "')");
-  if (fields.empty() || sizes.size() != fields.size() || types != fields.size() || (!counts.empty() && counts.size() != fields.size()))
+  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() || (!counts.empty() && counts.size() != fields.size()))
     throw InputError(path + ": not a readable PCD file (FIELDS, SIZE, TYPE and COUNT disagree)");
   // Bounds before any product: a corrupt header must not overflow (fuzzing found WIDTH 2^63-1).
   constexpr long long kMaxPoints = 1000000000LL;
@@ -95,7 +153,18 @@ void checkPcdHeader(const std::string& path) {
       points > kMaxPoints)
     throw InputError(path + ": not a readable PCD file (bad WIDTH/HEIGHT/POINTS, or more than 1e9 points)");
   for (int c : counts)
-    if (c > 1000000) throw InputError(path + ": not a readable PCD file (COUNT " + std::to_string(c) + ")");
+    if (c < 1 || c > 1000000) throw InputError(path + ": not a readable PCD file (COUNT " + std::to_string(c) + ")");
+  // Only the TYPE and SIZE pairs PCL knows (pcl::getFieldType): with any other PCL makes a field
+  // of unknown type and size, and its offsets no longer match the data (found by fuzzing).
+  for (std::size_t k = 0; k < types.size(); ++k) {
+    const char t = types[k].size() == 1 ? static_cast<char>(std::toupper(static_cast<unsigned char>(types[k][0]))) : '?';
+    const int z = sizes[k];
+    const bool known = (t == 'F' && (z == 4 || z == 8)) || ((t == 'I' || t == 'U') && (z == 1 || z == 2 || z == 4 || z == 8)) ||
+                       (t == 'B' && z == 1);
+    if (!known)
+      throw InputError(path + ": not a readable PCD file (field '" + fields[k] + "': TYPE '" + types[k].substr(0, 8) +
+                       "' with SIZE " + std::to_string(z) + ")");
+  }
   if (points < 0) points = width * height;
   if (points != width * height) throw InputError(path + ": not a readable PCD file (POINTS != WIDTH * HEIGHT)");
   if (points == 0) throw InputError(path + ": point cloud is empty (0 points)");
@@ -150,6 +219,10 @@ CloudTable readPcdTable(const std::string& path) {
   t.has_viewpoint = t.viewpoint.norm() > 0;
   for (const auto& f : c.fields) {
     if (f.name == "_" || f.count < 1) continue;  // padding
+    // readField reads one value at the field's offset: it must lie inside the point, whatever the
+    // header made PCL compute (a field past point_step read out of bounds: found by fuzzing).
+    if (f.offset + fieldBytes(f.datatype) > c.point_step)
+      throw InputError(path + ": not a readable PCD file (field '" + f.name + "' lies outside the point)");
     std::vector<double> col(n);
     for (std::size_t i = 0; i < n; ++i) col[i] = readField(c.data.data() + i * c.point_step + f.offset, f.datatype);
     const bool integer = f.datatype != pcl::PCLPointField::FLOAT32 && f.datatype != pcl::PCLPointField::FLOAT64;
