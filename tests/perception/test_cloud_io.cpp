@@ -90,6 +90,16 @@ TEST(CloudIo, NanPointsAreSkippedAndCounted) {
   test::expectInputError([&] { loadPointCloud(dir + "/n.ply"); }, {"n.ply", "NaN or Inf"});
 }
 
+// 64-bit integer fields ("I 8" / "U 8") are valid PCD, but PCL 1.13 loses their values: a clear
+// error naming the field, never a cloud of NaNs.
+TEST(CloudIo, SixtyFourBitIntegerFieldsAreRefusedByName) {
+  const std::string dir = test::tempDir("int64");
+  writeFileAtomic(dir + "/i.pcd",
+                  "VERSION 0.7\nFIELDS x y z\nSIZE 4 8 4\nTYPE F U F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
+                  "1 2 3\n-4 5 -6\n");
+  test::expectInputError([&] { loadPointCloud(dir + "/i.pcd"); }, {"i.pcd", "'y'", "64-bit integer"});
+}
+
 TEST(CloudIo, BadFilesGiveClearErrors) {
   const std::string dir = test::tempDir("badcloud");
   writeFileAtomic(dir + "/empty.pcd", "");

@@ -164,6 +164,11 @@ void checkPcdHeader(const std::string& path) {
     if (!known)
       throw InputError(path + ": not a readable PCD file (field '" + fields[k] + "': TYPE '" + types[k].substr(0, 8) +
                        "' with SIZE " + std::to_string(z) + ")");
+    // PCL 1.13 accepts 64-bit integer fields but hands them back with a type its own converters
+    // do not read, so their values would be lost silently: refused instead, with the field named.
+    if ((t == 'I' || t == 'U') && z == 8)
+      throw InputError(path + ": field '" + fields[k] + "' is a 64-bit integer (TYPE " + types[k].substr(0, 1) +
+                       ", SIZE 8), which is not supported: store coordinates as F 4 or F 8");
   }
   if (points < 0) points = width * height;
   if (points != width * height) throw InputError(path + ": not a readable PCD file (POINTS != WIDTH * HEIGHT)");
