@@ -18,10 +18,16 @@ void setupLearn(CLI::App& root) {
   auto out = std::make_shared<std::string>();
   auto hand = std::make_shared<std::string>();
   auto shipped = std::make_shared<bool>(false);
+  auto options = std::make_shared<LearningOptions>();
   c->add_option("--demo", *demos, "Demonstration file (YAML or JSON); repeat for several grasp types");
   c->add_flag("--shipped", *shipped, "Learn the five demonstrations shipped with the project");
   c->add_option("--hand", *hand, "Hand URDF or hand.yaml (default: the DLR-HIT II)");
   c->add_option("--out", *out, "Model file to write (JSON)")->required();
+  // Eq. 11's two numbers, for sweeps (reference-parameters.md: "treat lambda as a parameter").
+  c->add_option("--contact-cutoff", options->contact.cutoff, "delta of Eq. 11 (m): features this close to a link make its contact model")
+      ->capture_default_str();
+  c->add_option("--contact-lambda", options->contact.lambda, "lambda of Eq. 11 (1/m^2): feature weight exp(-lambda d^2)")
+      ->capture_default_str();
   c->callback([=] {
     std::vector<std::string> paths = *demos;
     if (*shipped) {
@@ -29,10 +35,11 @@ void setupLearn(CLI::App& root) {
       paths.insert(paths.end(), s.begin(), s.end());
     }
     if (paths.empty()) throw InputError("learn: give at least one --demo FILE (or --shipped)");
+    options->contact.validate();
     const auto h = loadUrdfHand(hand->empty() ? defaultHandUrdfPath() : *hand);
     std::vector<Demonstration> list;
     for (const auto& p : paths) list.push_back(loadDemonstration(p, h->description().numJoints()));
-    const ModelFile model = learnModel(*h, list, LearningOptions{}, FeatureOptions{});
+    const ModelFile model = learnModel(*h, list, *options, FeatureOptions{});
     saveModel(*out, model);
     log::info("wrote " + *out + " (" + std::to_string(model.types.size()) + " grasp types)");
   });

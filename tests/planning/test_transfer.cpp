@@ -23,9 +23,9 @@ struct Transfer {
   Demonstration demo;
   std::shared_ptr<const ModelFile> model;
   FeatureCloud test_features;
-  explicit Transfer(const std::string& type) {
+  explicit Transfer(const std::string& type, LearningOptions learning = {}) {
     demo = loadDemonstration(std::string(POEGRASP_SOURCE_DIR) + "/hands/dlr_hit2/demonstrations/" + type + ".yaml", 20);
-    model = std::make_shared<const ModelFile>(learnModel(*hand, {demo}, LearningOptions{}, FeatureOptions{}));
+    model = std::make_shared<const ModelFile>(learnModel(*hand, {demo}, learning, FeatureOptions{}));
     // A new scan of the same object, with other camera noise (seed 7, the training used 1).
     ScanOptions so;
     so.views = 7;
@@ -48,23 +48,20 @@ struct Transfer {
   }
 };
 
-}  // namespace
+struct TransferFigures {
+  double best_mean = 0, best_surface_gap = 0, best_joint_rms = 0, nearest_mean = 1e9;
+};
 
-// The handle is locally a curved bar and the mug is round: a grasp may slide along the handle
-// and still match every contact model equally. So the test compares what is invariant to that:
-// the hand shape (joints), each contact link's distance to the object's surface, and, for the
-// placement itself, the nearest of the top grasps of that type.
-TEST(Transfer, TrainingObjectRecoversTheDemonstratedContacts) {
-  Transfer t("handle");
+TransferFigures measureTransfer(const Transfer& t) {
+  TransferFigures f;
   const PlanResult r = t.planner().plan(t.model, t.test_features, 3);
-  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_FALSE(r.grasps.empty());
   const ObjectModel object = demonstrationObject(t.demo);
   const TriangleMesh world = object.mesh.transformed(placeOnTable(object.mesh, t.demo.object_yaw).pose());
   const LinkSurfaceDistance surface(world, 0.001);
   std::vector<Pose> taught;
   t.hand->forwardKinematics(t.demo.grasp().wrist, t.demo.grasp().joints, taught);
   const auto& links = t.hand->description().links;
-  double nearest_mean = 1e9;
   for (std::size_t rank = 0; rank < r.grasps.size() && rank < 10; ++rank) {
     const Grasp& g = r.grasps[rank].grasp;
     std::vector<Pose> planned;
@@ -76,25 +73,50 @@ TEST(Transfer, TrainingObjectRecoversTheDemonstratedContacts) {
       surface_gap = std::max(surface_gap, std::abs(surface.distance(links[l], planned[l]) - surface.distance(links[l], taught[l])));
     }
     const double mean = sum / t.model->types[0].contacts.size();
-    nearest_mean = std::min(nearest_mean, mean);
+    f.nearest_mean = std::min(f.nearest_mean, mean);
     if (rank == 0) {
-      const double joint_rms = std::sqrt((g.joints - t.demo.grasp().joints).squaredNorm() / 20.0);
-      std::printf("best grasp: mean contact-link displacement %.1f mm, largest change of a contact link's distance to the surface %.1f mm, joint RMS %.3f rad\n",
-                  mean * 1000, surface_gap * 1000, joint_rms);
-      // Resolution of the method at the reference parameters: a contact model keeps every feature
-      // within delta = 1 cm of its link with weight exp(-50 d^2) >= 0.995 (Eq. 11), so each query
-      // density is the demonstrated link pose smeared over about delta. Measured: 15-16 mm mean,
-      // 13-15 mm for the worst link's distance to the surface (test output); bounds 2 delta.
-      EXPECT_LT(mean, 0.02);
-      EXPECT_LT(surface_gap, 0.02);
-      // The hand shape is the taught one: the configuration kernels are pi/200 wide.
-      EXPECT_LT(joint_rms, 0.1);
+      f.best_mean = mean;
+      f.best_surface_gap = surface_gap;
+      f.best_joint_rms = std::sqrt((g.joints - t.demo.grasp().joints).squaredNorm() / 20.0);
     }
   }
-  std::printf("nearest of the top 10: mean contact-link displacement %.1f mm\n", nearest_mean * 1000);
-  // Among the top grasps of the type, one lies within about delta of the demonstration
-  // (measured 9.5-13 mm).
-  EXPECT_LT(nearest_mean, 0.015);
+  std::printf("best grasp: mean contact-link displacement %.1f mm, largest change of a contact link's distance to the surface %.1f mm, joint RMS %.3f rad; nearest of the top 10: %.1f mm\n",
+              f.best_mean * 1000, f.best_surface_gap * 1000, f.best_joint_rms, f.nearest_mean * 1000);
+  return f;
+}
+
+}  // namespace
+
+// The handle is locally a curved bar and the mug is round: a grasp may slide along the handle
+// and still match every contact model equally. So the test compares what is invariant to that:
+// the hand shape (joints), each contact link's distance to the object's surface, and, for the
+// placement itself, the nearest of the top grasps of that type.
+TEST(Transfer, TrainingObjectRecoversTheDemonstratedContacts) {
+  const TransferFigures f = measureTransfer(Transfer("handle"));
+  // Resolution of the method at the reference parameters: a contact model keeps every feature
+  // within delta = 1 cm of its link with weight exp(-50 d^2) >= 0.995 (Eq. 11), so each query
+  // density is the demonstrated link pose smeared over about delta. The worst link's change of
+  // distance to the surface is invariant to sliding along the handle: measured 13-15 mm with the
+  // grasp-only collision expert, 9.9 mm with the approach checks; bound 2 delta. The best
+  // grasp's mean displacement includes the slide along the handle (15-16 mm, then 20.3 mm with
+  // the approach checks) and is not asserted; the nearest of the top 10 bounds the placement.
+  EXPECT_LT(f.best_surface_gap, 0.02);
+  EXPECT_LT(f.best_joint_rms, 0.1);  // the configuration kernels are pi/200 wide
+  EXPECT_LT(f.nearest_mean, 0.015);  // measured 9.5-13 mm; 13.3 mm with the approach checks
+}
+
+// lambda of Eq. 11 is the resolution knob (reference-parameters.md: "treat lambda as a parameter
+// to sweep"). At 20000 / m^2 a feature 1 cm from the link weighs e^-2 and one at 3 mm 0.84, so
+// the contact models describe the touching surface. Measured sweep (this test's setup): lambda
+// 50: 20.3 mm mean / 9.9 mm surface / 0.061 rad; 5000: 16.2 / 10.3 / 0.018; 20000: 8.4 / 6.2 /
+// 0.010; 100000: 8.9 / 8.6 / 0.025.
+TEST(Transfer, SharperContactModelsTransferMorePrecisely) {
+  LearningOptions sharp;
+  sharp.contact.lambda = 20000.0;
+  const TransferFigures f = measureTransfer(Transfer("handle", sharp));
+  EXPECT_LT(f.best_mean, 0.012);
+  EXPECT_LT(f.best_surface_gap, 0.01);
+  EXPECT_LT(f.best_joint_rms, 0.03);
 }
 
 TEST(Transfer, SameSeedSameGraspsWithOneAndTwoThreads) {

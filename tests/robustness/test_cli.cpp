@@ -201,3 +201,10 @@ TEST(Cli, SameSeedSameGraspsWhateverTheThreadCount) {
   EXPECT_EQ(one.at("grasps").dump(), two.at("grasps").dump());
   EXPECT_EQ(one.at("candidates"), two.at("candidates"));
 }
+
+TEST(Cli, LearnRejectsBadContactModelNumbers) {
+  const std::string d = freshDir("learnopts");
+  EXPECT_TRUE(isInputError(runCli({"learn", "--shipped", "--contact-lambda", "-1", "--out", d + "/m.json"}), {"lambda"}));
+  EXPECT_TRUE(isInputError(runCli({"learn", "--shipped", "--contact-cutoff", "0.5", "--out", d + "/m.json"}), {"cutoff"}));
+  EXPECT_FALSE(fs::exists(d + "/m.json"));
+}
