@@ -200,6 +200,13 @@ class PreparedCollision : public PreparedExpert {
       for (const auto& piece : hd.links[static_cast<std::size_t>(l)].collision)
         for (const Vec3& v : piece.vertices) vertices_[static_cast<std::size_t>(l)].push_back(v);
     links_ = static_cast<std::size_t>(scene.hand->description().numLinks());
+    // The approach checks' path points depend on the type only: computed once here, moved with
+    // each candidate in run().
+    for (const auto& type : scene.model->types) {
+      std::vector<PathOffset> offsets;
+      for (double f : o.approach_points) offsets.push_back(pathOffset(type, f));
+      path_offsets_.push_back(std::move(offsets));
+    }
   }
   void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false); }
   void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true); }
@@ -237,7 +244,7 @@ class PreparedCollision : public PreparedExpert {
     return deepest;
   }
   void run(const ExpertBatch& b, double* out, bool reference) const {
-    const GraspTypeModel& type = scene_.model->types[static_cast<std::size_t>(b.type)];
+    const std::vector<PathOffset>& offsets = path_offsets_[static_cast<std::size_t>(b.type)];
     const Hand& hand = *scene_.hand;
     std::vector<Pose> path_poses;
     for (std::size_t k = 0; k < b.size; ++k) {
@@ -247,7 +254,7 @@ class PreparedCollision : public PreparedExpert {
       // and against the table: a pre-grasp through the table cannot be executed either.
       for (std::size_t c = 0; c < o_.approach_points.size(); ++c) {
         if (o_.approach_weights[c] == 0.0) continue;
-        const Waypoint w = transferredPathPoint(hand, type, b.grasps[k], o_.approach_points[c]);
+        const Waypoint w = applyPathOffset(hand, b.grasps[k], offsets[c]);
         hand.forwardKinematics(w.wrist, w.joints, path_poses);
         const double d = depth(path_poses.data(), vertices_, o_.approach_inflation[c], reference, true);
         if (d > 0) log_w -= o_.approach_weights[c] * std::expm1(o_.rate * d);
@@ -261,6 +268,7 @@ class PreparedCollision : public PreparedExpert {
   std::vector<Vec3> normals_;
   std::unique_ptr<NearestGrid> grid_;
   std::vector<std::vector<Vec3>> points_, vertices_;
+  std::vector<std::vector<PathOffset>> path_offsets_;  // [type][approach point]
   std::size_t links_ = 0;
 };
 

@@ -165,6 +165,16 @@ const Fixture& fixture() {
   return f;
 }
 
+/// The fixture's hand, model and mug features, without query densities (the collision expert
+/// needs no more).
+PlanningScene collisionScene(const Fixture& f) {
+  PlanningScene scene;
+  scene.hand = f.hand;
+  scene.model = f.model;
+  scene.features = f.features;
+  return scene;
+}
+
 }  // namespace
 
 TEST(ObjectiveFast, FastExpertsMatchReferencesOnRealCandidates) {
@@ -219,10 +229,7 @@ TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {
 
 TEST(CollisionFast, GridEqualsBruteForcePenetration) {
   const Fixture& f = fixture();
-  PlanningScene scene;
-  scene.hand = f.hand;
-  scene.model = f.model;
-  scene.features = f.features;
+  const PlanningScene scene = collisionScene(f);
   const auto prepared = experts::CollisionExpert().prepare(scene);
   Rng rng(21);
   const std::size_t links = static_cast<std::size_t>(f.hand->description().numLinks());
@@ -253,10 +260,7 @@ TEST(CollisionFast, GridEqualsBruteForcePenetration) {
 // penalty, and they do catch seeds whose grasp pose is clear but whose approach is not.
 TEST(CollisionFast, ApproachChecksOnlyAddPenaltiesAndCatchSome) {
   const Fixture& f = fixture();
-  PlanningScene scene;
-  scene.hand = f.hand;
-  scene.model = f.model;
-  scene.features = f.features;
+  const PlanningScene scene = collisionScene(f);
   experts::CollisionExpertOptions grasp_only;
   grasp_only.approach_points.clear();
   grasp_only.approach_weights.clear();
