@@ -6,6 +6,7 @@
 #include "experts/collision/collision_expert.hpp"
 #include "experts/configuration/configuration_expert.hpp"
 #include "experts/contact/contact_expert.hpp"
+#include "optimisers/nlopt_refinement/nlopt_refinement.hpp"
 #include "optimisers/simulated_annealing/simulated_annealing.hpp"
 #include "poegrasp/hand/urdf_hand.hpp"
 #include "poegrasp/inference/planner.hpp"
@@ -32,7 +33,9 @@ struct Transfer {
     const ObjectModel object = demonstrationObject(demo);
     test_features = computeFeatures(scanMesh(object.mesh, demo.object_yaw, so, 7).cloud, FeatureOptions{}, 7);
   }
-  Planner planner(int threads = 1) const {
+  /// A reduced Table 1 annealing (the presets take minutes); `refine` appends the NLopt local
+  /// refinement (BOBYQA) of the best 200, the chain "SA followed by local refinement" of Sec. 4.2.
+  Planner planner(int threads = 1, bool refine = false) const {
     optimisers::SimulatedAnnealingOptions sa;
     sa.steps = 150;
     sa.selection_steps = {1, 20};
@@ -41,47 +44,77 @@ struct Transfer {
     o.initial_candidates = 4000;
     o.query.num_kernels = 2000;
     o.objective.threads = threads;
+    std::vector<std::shared_ptr<const Optimiser>> chain{std::make_shared<optimisers::SimulatedAnnealing>(sa)};
+    if (refine) {
+      optimisers::NloptRefinementOptions no;
+      no.max_evaluations = 300;
+      no.max_candidates = 200;
+      chain.push_back(std::make_shared<optimisers::NloptRefinement>(no));
+    }
     return Planner(hand,
                    {std::make_shared<experts::ContactExpert>(), std::make_shared<experts::ConfigurationExpert>(),
                     std::make_shared<experts::CollisionExpert>()},
-                   {std::make_shared<optimisers::SimulatedAnnealing>(sa)}, o);
+                   chain, o);
   }
 };
 
 struct TransferFigures {
   double best_mean = 0, best_surface_gap = 0, best_joint_rms = 0, nearest_mean = 1e9;
+  double best_surface_distance = 0, taught_surface_distance = 0;  ///< mean |distance| of the contact links to the mesh
+  double best_log = 0, taught_log = 0;  ///< log ||L|| of the best grasp and of the demonstrated grasp, same objective
 };
 
-TransferFigures measureTransfer(const Transfer& t) {
+TransferFigures measureTransfer(const Transfer& t, bool refine = false, std::uint64_t seed = 3) {
   TransferFigures f;
-  const PlanResult r = t.planner().plan(t.model, t.test_features, 3);
+  const Planner planner = t.planner(1, refine);
+  const PlanResult r = planner.plan(t.model, t.test_features, seed);
   EXPECT_FALSE(r.grasps.empty());
+  if (r.grasps.empty()) return f;
   const ObjectModel object = demonstrationObject(t.demo);
   const TriangleMesh world = object.mesh.transformed(placeOnTable(object.mesh, t.demo.object_yaw).pose());
   const LinkSurfaceDistance surface(world, 0.001);
   std::vector<Pose> taught;
   t.hand->forwardKinematics(t.demo.grasp().wrist, t.demo.grasp().joints, taught);
   const auto& links = t.hand->description().links;
+  const auto& contacts = t.model->types[0].contacts;
+  const double n = static_cast<double>(contacts.size());
+  for (const auto& cm : contacts) f.taught_surface_distance += std::abs(surface.distance(links[cm.link()], taught[cm.link()])) / n;
   for (std::size_t rank = 0; rank < r.grasps.size() && rank < 10; ++rank) {
     const Grasp& g = r.grasps[rank].grasp;
     std::vector<Pose> planned;
     t.hand->forwardKinematics(g.wrist, g.joints, planned);
-    double sum = 0.0, surface_gap = 0.0;
-    for (const auto& cm : t.model->types[0].contacts) {
+    double sum = 0.0, surface_gap = 0.0, surface_distance = 0.0;
+    for (const auto& cm : contacts) {
       const std::size_t l = static_cast<std::size_t>(cm.link());
       sum += (planned[l].p - taught[l].p).norm();
-      surface_gap = std::max(surface_gap, std::abs(surface.distance(links[l], planned[l]) - surface.distance(links[l], taught[l])));
+      const double d = surface.distance(links[l], planned[l]);
+      surface_gap = std::max(surface_gap, std::abs(d - surface.distance(links[l], taught[l])));
+      surface_distance += std::abs(d) / n;
     }
-    const double mean = sum / t.model->types[0].contacts.size();
+    const double mean = sum / n;
     f.nearest_mean = std::min(f.nearest_mean, mean);
     if (rank == 0) {
       f.best_mean = mean;
       f.best_surface_gap = surface_gap;
+      f.best_surface_distance = surface_distance;
       f.best_joint_rms = std::sqrt((g.joints - t.demo.grasp().joints).squaredNorm() / 20.0);
+      f.best_log = g.log_normalised;
     }
   }
-  std::printf("best grasp: mean contact-link displacement %.1f mm, largest change of a contact link's distance to the surface %.1f mm, joint RMS %.3f rad; nearest of the top 10: %.1f mm\n",
-              f.best_mean * 1000, f.best_surface_gap * 1000, f.best_joint_rms, f.nearest_mean * 1000);
+  // The demonstrated grasp itself, scored by the same experts on the same query densities.
+  const PlanningScene scene = planner.buildScene(t.model, t.test_features, seed);
+  const Objective objective(scene, planner.experts(), planner.options().objective);
+  std::vector<Grasp> demo(1);
+  demo[0].type = 0;
+  demo[0].wrist = t.demo.grasp().wrist;
+  demo[0].joints = t.hand->clampAndCouple(t.demo.grasp().joints);
+  objective.evaluateSelection(demo);
+  f.taught_log = demo[0].log_normalised;
+  std::printf("best grasp: mean contact-link displacement %.1f mm, largest change of a contact link's distance to the surface %.1f mm, "
+              "contact links %.1f mm from the surface on average (demonstration %.1f mm), joint RMS %.3f rad; nearest of the top 10: %.1f mm; "
+              "log ||L|| %.2f, the demonstrated grasp's %.2f\n",
+              f.best_mean * 1000, f.best_surface_gap * 1000, f.best_surface_distance * 1000, f.taught_surface_distance * 1000,
+              f.best_joint_rms, f.nearest_mean * 1000, f.best_log, f.taught_log);
   return f;
 }
 
@@ -131,5 +164,37 @@ TEST(Transfer, SameSeedSameGraspsWithOneAndTwoThreads) {
     EXPECT_EQ(a.grasps[i].grasp.wrist.q.coeffs(), b.grasps[i].grasp.wrist.q.coeffs());
     EXPECT_EQ(a.grasps[i].grasp.joints, b.grasps[i].grasp.joints);
     EXPECT_EQ(a.grasps[i].grasp.log_normalised, b.grasps[i].grasp.log_normalised);
+  }
+}
+
+
+// What "the best grasp puts its contact links where the demonstration put them" can mean on a
+// fresh scan. The demonstrated grasp is not the mode of its own query densities: scored by the
+// same experts on the new cloud it is 3.9-5.1 below the best grasp found (seeds 3-5:
+// -30.1, -26.6, -26.8 against -25.7, -22.7, -21.7; annealing alone, seed 3: -31.8, below the
+// demonstration's -30.1), because the new scan's noise moves each density's mode
+// and the handle and the mug are round, so a grasp slid along them matches every contact model as
+// well. An optimiser that reaches the mode therefore stops 6-13 mm (mean over the contact links; nearest of the top 10 6-9 mm)
+// from the demonstrated link poses, with the same hand shape (joint RMS 0.001-0.054 rad) and its
+// links as close to the surface as the demonstration's (2.7-3.3 mm against 3.8 mm). This test
+// asserts exactly that, for the chain "SA followed by local refinement" at lambda = 20000 (the
+// sharp contact models of the test above), over three seeds.
+TEST(Transfer, RefinedBestGraspIsAtLeastAsLikelyAsTheDemonstrationAndTouchesLikeIt) {
+  LearningOptions sharp;
+  sharp.contact.lambda = 20000.0;
+  const Transfer t("handle", sharp);
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const TransferFigures f = measureTransfer(t, /*refine=*/true, seed);
+    // The search reaches the method's optimum: no worse than the demonstration, scored alike.
+    EXPECT_GE(f.best_log, f.taught_log);
+    // The same hand shape, up to a step along the demonstrated closing path (the configuration
+    // model's kernels lie along it, Eq. 14): measured 0.001-0.054 rad.
+    EXPECT_LT(f.best_joint_rms, 0.08);
+    // Contact links as close to the surface as the demonstration put them, within 2 mm.
+    EXPECT_LT(std::abs(f.best_surface_distance - f.taught_surface_distance), 0.002);
+    // The pose itself: the slide along the handle is bounded by the contact models' 1 cm reach.
+    EXPECT_LT(f.nearest_mean, 0.01);
+    EXPECT_LT(f.best_mean, 0.015);
   }
 }
