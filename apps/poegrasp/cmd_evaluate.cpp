@@ -27,7 +27,7 @@ void setupEvaluate(CLI::App& root) {
     std::vector<std::string> objects, configs, overrides;
     int views = 0, seeds = 1, threads = 0, workers = 0;
     std::string model, out, hand, driver = "mujoco_driver";
-    bool resume = false, ablations = false, no_ablations = false, no_pictures = false;
+    bool resume = false, ablations = false, no_ablations = false, no_pictures = false, save_grasps = false;
   };
   auto a = std::make_shared<Args>();
   c->add_option("--objects", a->objects,
@@ -45,6 +45,8 @@ void setupEvaluate(CLI::App& root) {
   c->add_option("--workers", a->workers, "Concurrent executions (default: --threads, else 1)")->check(CLI::Range(1, 256));
   c->add_flag("--resume", a->resume, "Keep finished trials stored in REPORT_DIR/results.jsonl and run only the rest");
   c->add_flag("--no-pictures", a->no_pictures, "Do not draw the first-choice grasps");
+  c->add_flag("--save-grasps", a->save_grasps,
+              "Write every plan to REPORT_DIR/grasps/CONFIG/INDEX_OBJECT_sSEED.json (replay with poegrasp execute)");
   c->add_option("--hand", a->hand, "The driver's hand URDF (default: the DLR-HIT II)");
   c->add_option("--driver", a->driver, "Hand driver plugin class");
   c->add_option("--out", a->out, "Report directory")->required();
@@ -64,6 +66,7 @@ void setupEvaluate(CLI::App& root) {
     o.workers = a->workers;
     o.resume = a->resume;
     o.pictures = !a->no_pictures;
+    o.save_grasps = a->save_grasps;
     o.out_dir = a->out;
     o.hand_urdf = a->hand;
     o.driver_class = a->driver;
@@ -78,6 +81,7 @@ void setupEvaluate(CLI::App& root) {
     if (a->threads > 0) o.command_line += " --threads " + std::to_string(a->threads);
     if (a->workers > 0) o.command_line += " --workers " + std::to_string(a->workers);
     if (a->no_pictures) o.command_line += " --no-pictures";
+    if (a->save_grasps) o.command_line += " --save-grasps";
     if (!a->hand.empty()) o.command_line += " --hand " + quoteArg(a->hand);
     if (a->driver != "mujoco_driver") o.command_line += " --driver " + quoteArg(a->driver);
     o.command_line += " --out " + quoteArg(a->out);

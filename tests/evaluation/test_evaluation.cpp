@@ -89,6 +89,17 @@ TEST(EvaluationConfigurations, PresetAndAblationsSideBySide) {
   EXPECT_EQ(cs[1].plan_overrides.back(), "planner.params.experts=[\"@configuration\", \"@collision\"]");
   EXPECT_EQ(cs[2].plan_overrides.back(), "planner.params.optimisers=[]");
   EXPECT_EQ(cs[3].driver_overrides.back(), "driver.params.friction=1.0");
+  // With --config, the friction row replays the first configuration's plans (same planner graph).
+  {
+    const std::string graph = std::string(POEGRASP_SOURCE_DIR) + "/docs/configs/one-view-tuned.yaml";
+    const auto uc = makeConfigurations(1, {{"tuned", graph}}, true, {});
+    ASSERT_EQ(uc.size(), 4u);
+    EXPECT_EQ(uc[3].name, "friction-1.0");
+    EXPECT_EQ(uc[3].config, uc[0].config);
+    EXPECT_EQ(uc[3].plan_overrides, uc[0].plan_overrides);
+    EXPECT_EQ(uc[3].driver_overrides.back(), "driver.params.friction=1.0");
+    EXPECT_EQ(uc[1].preset, "one-view");  // the ablations stay the paper's preset
+  }
   EXPECT_EQ(makeConfigurations(7, {}, false, {}).front().preset, "seven-views");
   EXPECT_NE(errorOf([] { makeConfigurations(3, {}, false, {}); }).find("--views 3"), std::string::npos);
   EXPECT_NE(errorOf([] { makeConfigurations(1, {}, false, {"planner.threads=2"}); }).find("NAME.params.KEY=VALUE"),

@@ -117,8 +117,11 @@ std::vector<EvalConfiguration> makeConfigurations(int views, const std::vector<s
     EvalConfiguration b{"no-optimisation", "ablation: the seed grasps ranked by Eq. 26, without optimisation", preset, "",
                         plan_o, driver_o};
     b.plan_overrides.push_back("planner.params.optimisers=[]");
-    EvalConfiguration c{"friction-1.0", "sensitivity: sliding friction 1.0 in the simulator (0.6 otherwise)", preset, "",
-                        plan_o, driver_o};
+    // The sensitivity row belongs to the configuration under test (the first one): same planner
+    // graph, so it replays that configuration's plans in a simulator with friction 1.0.
+    EvalConfiguration c = out.front();
+    c.name = "friction-1.0";
+    c.description = "sensitivity: " + out.front().name + " with sliding friction 1.0 in the simulator (0.6 otherwise)";
     c.driver_overrides.push_back("driver.params.friction=1.0");
     out.push_back(a);
     out.push_back(b);

@@ -491,6 +491,14 @@ EvalResult runEvaluation(const EvalOptions& o, const PluginHost& host) {
               plan = std::make_shared<const GraspsFile>(runPlan(configs[pc.plan_source].setup, model, report.model_path,
                                                                 shared->scan.cloud, "<scan of " + eo.name + ">", req));
               plans[pc.plan_source] = plan;
+              if (o.save_grasps) {
+                GraspsFile saved = *plan;
+                saved.object_pose = shared->scan.placement.pose();
+                const std::string rel = "grasps/" + sanitise(configs[pc.plan_source].resolved.request.name) + "/" +
+                                        std::to_string(oi) + "_" + sanitise(eo.name) + "_s" + std::to_string(seed) + ".json";
+                fs::create_directories((fs::path(o.out_dir) / rel).parent_path());
+                saveGrasps((fs::path(o.out_dir) / rel).string(), saved);
+              }
             }
           } catch (const Interrupted&) {
             interrupted = true;

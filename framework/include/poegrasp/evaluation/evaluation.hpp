@@ -72,6 +72,9 @@ struct EvalOptions {
   int workers = 0;                   ///< concurrent executions; 0: threads or 1
   bool resume = false;               ///< keep the stored records of finished trials
   bool pictures = true;              ///< a picture of every first-choice grasp
+  /// Also write every plan as a grasps file, REPORT_DIR/grasps/<configuration>/<index>_<object>_s<seed>.json,
+  /// with the object's pose, so any rank can be replayed: poegrasp execute --grasps F --object DIR --rank N.
+  bool save_grasps = false;
   std::string out_dir;               ///< the report directory (created)
   std::string command_line;          ///< recorded in the report
   std::string hand_urdf;             ///< the driver's hand; empty: the DLR-HIT II of the source tree
