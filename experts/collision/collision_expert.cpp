@@ -182,6 +182,67 @@ class NearestGrid {
   std::vector<double> bound_;  // per cell (index()): the largest depth any point of it can have
 };
 
+// The cloud's points in uniform cells (CSR), for the points-inside-a-link test: the cells that
+// overlap a link piece's bounding sphere hold every point that can be inside it.
+class PointGrid {
+ public:
+  PointGrid(const std::vector<SurfaceFeature>& f, double cell) : inv_(1.0 / cell) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& x : f) {
+      lo = lo.cwiseMin(x.p);
+      hi = hi.cwiseMax(x.p);
+    }
+    if (f.empty()) lo = hi = Vec3::Zero();
+    lo_ = lo;
+    hi_ = hi;
+    for (int a = 0; a < 3; ++a) n_[a] = std::max<long>(1, static_cast<long>(std::floor((hi[a] - lo[a]) * inv_)) + 1);
+    start_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]) + 1, 0);
+    std::vector<std::size_t> of(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      of[i] = index(cellOf(f[i].p, 0), cellOf(f[i].p, 1), cellOf(f[i].p, 2));
+      ++start_[of[i] + 1];
+    }
+    for (std::size_t c = 0; c + 1 < start_.size(); ++c) start_[c + 1] += start_[c];
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    pts_.resize(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) pts_[fill[of[i]]++] = f[i].p;  // ascending ids per cell
+  }
+  /// Calls visit(p) for every point in the cells overlapping the ball (centre, radius).
+  template <class F>
+  void forEachNear(const Vec3& centre, double radius, F&& visit) const {
+    long a0[3], a1[3];
+    for (int a = 0; a < 3; ++a) {
+      if (!(centre[a] + radius >= lo_[a] && centre[a] - radius <= hi_[a])) return;  // also NaN
+      a0[a] = cellOf(centre - Vec3::Constant(radius), a);
+      a1[a] = cellOf(centre + Vec3::Constant(radius), a);
+    }
+    for (long i = a0[0]; i <= a1[0]; ++i)
+      for (long j = a0[1]; j <= a1[1]; ++j)
+        for (long k = a0[2]; k <= a1[2]; ++k) {
+          const std::size_t c = index(i, j, k);
+          for (std::uint32_t t = start_[c]; t < start_[c + 1]; ++t) visit(pts_[t]);
+        }
+  }
+
+ private:
+  long cellOf(const Vec3& p, int a) const {
+    return std::clamp(static_cast<long>(std::floor((p[a] - lo_[a]) * inv_)), 0L, n_[a] - 1);
+  }
+  std::size_t index(long i, long j, long k) const { return static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k); }
+  double inv_;
+  Vec3 lo_, hi_;
+  long n_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_;
+  std::vector<Vec3> pts_;
+};
+
+/// A link's convex piece for the inside test: its planes (link frame) and bounding sphere.
+struct PieceBound {
+  const ConvexPolytope* piece;
+  Vec3 centre;
+  double radius;
+};
+
 class PreparedCollision : public PreparedExpert {
  public:
   PreparedCollision(const PlanningScene& scene, const CollisionExpertOptions& o) : scene_(scene), o_(o) {
@@ -200,6 +261,19 @@ class PreparedCollision : public PreparedExpert {
       for (const auto& piece : hd.links[static_cast<std::size_t>(l)].collision)
         for (const Vec3& v : piece.vertices) vertices_[static_cast<std::size_t>(l)].push_back(v);
     links_ = static_cast<std::size_t>(scene.hand->description().numLinks());
+    if (o.points_in_links) {
+      point_grid_ = std::make_unique<PointGrid>(features_, 0.015);
+      pieces_.resize(links_);
+      for (std::size_t l = 0; l < links_; ++l)
+        for (const auto& piece : hd.links[l].collision) {
+          Vec3 c = Vec3::Zero();
+          for (const Vec3& v : piece.vertices) c += v;
+          c /= static_cast<double>(piece.vertices.size());
+          double r = 0.0;
+          for (const Vec3& v : piece.vertices) r = std::max(r, (v - c).norm());
+          pieces_[l].push_back({&piece, c, r});
+        }
+    }
     // The approach checks' path points depend on the type only: computed once here, moved with
     // each candidate in run().
     for (const auto& type : scene.model->types) {
@@ -241,6 +315,32 @@ class PreparedCollision : public PreparedExpert {
           deepest = std::max(deepest, inflation + depthBehind(features_[static_cast<std::size_t>(id)],
                                                               normals_[static_cast<std::size_t>(id)], x));
       }
+    if (o_.points_in_links) deepest = std::max(deepest, pointsInside(poses, inflation, reference));
+    return deepest;
+  }
+  // The deepest cloud point inside a link inflated by `inflation` (its face planes moved out by
+  // it): inflation minus the point's largest plane value, the distance to the nearest face of
+  // the inflated piece. The reference tests every point against every piece.
+  double pointsInside(const Pose* poses, double inflation, bool reference) const {
+    double deepest = 0.0;
+    for (std::size_t l = 0; l < links_; ++l) {
+      const Pose inv = poses[l].inverse();
+      for (const PieceBound& pb : pieces_[l]) {
+        auto test = [&](const Vec3& p) {
+          const double v = pb.piece->maxPlaneValue(inv.transform(p)) - inflation;
+          if (v < 0.0) deepest = std::max(deepest, -v);
+        };
+        if (reference) {
+          for (const auto& f : features_) test(f.p);
+        } else {
+          const Vec3 c = poses[l].transform(pb.centre);
+          const double r = pb.radius + inflation;
+          point_grid_->forEachNear(c, r, [&](const Vec3& p) {
+            if ((p - c).squaredNorm() <= r * r) test(p);
+          });
+        }
+      }
+    }
     return deepest;
   }
   void run(const ExpertBatch& b, double* out, bool reference) const {
@@ -269,6 +369,8 @@ class PreparedCollision : public PreparedExpert {
   std::unique_ptr<NearestGrid> grid_;
   std::vector<std::vector<Vec3>> points_, vertices_;
   std::vector<std::vector<PathOffset>> path_offsets_;  // [type][approach point]
+  std::unique_ptr<PointGrid> point_grid_;              // with points_in_links
+  std::vector<std::vector<PieceBound>> pieces_;        // [link]
   std::size_t links_ = 0;
 };
 

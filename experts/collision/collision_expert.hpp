@@ -22,6 +22,11 @@ struct CollisionExpertOptions {
   std::vector<double> approach_points{1.0 / 7.0, 2.0 / 7.0, 4.0 / 7.0, 1.0};
   std::vector<double> approach_weights{0.1, 0.2, 0.5, 1.0};
   std::vector<double> approach_inflation{0.0, 0.0, 0.005, 0.01};
+  /// Also count the cloud's points inside a link (at every check, inflated alike): such a point is
+  /// as deep as its distance to the link's nearest face. The link-point test alone misses an edge
+  /// or a corner of the object pressed into a link's face between its test points, which in
+  /// physics pushes the object away during the approach (docs/results.md).
+  bool points_in_links = false;
   void validate() const;
 };
 

@@ -13,6 +13,8 @@ poegrasp::ParamSchema schema() {
       .withDoc("approach-path checks: fractions of the path from the grasp (0) to the pre-grasp (1); [] checks the grasp only");
   s.addDoubleList("approach_weights", d.approach_weights).withDoc("weight of each approach check");
   s.addDoubleList("approach_inflation", d.approach_inflation).withUnit("m").withDoc("link inflation at each approach check");
+  s.addBool("points_in_links", d.points_in_links)
+      .withDoc("also count cloud points inside a link, as deep as their distance to its nearest face");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
@@ -23,6 +25,7 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.approach_points = p.getDoubleList("approach_points");
   o.approach_weights = p.getDoubleList("approach_weights");
   o.approach_inflation = p.getDoubleList("approach_inflation");
+  o.points_in_links = p.getBool("points_in_links");
   return std::make_shared<poegrasp::experts::CollisionExpert>(o);
 }
 }  // namespace

@@ -256,6 +256,81 @@ TEST(CollisionFast, GridEqualsBruteForcePenetration) {
   EXPECT_GT(penetrating, 10);  // the test exercises real penetrations
 }
 
+// Cloud points inside a link (points_in_links): the point grid gives the brute force's values
+// exactly, the test only ever adds penalties, and it catches wrists whose link test points are
+// all clear while an object point sits inside a link.
+TEST(CollisionFast, PointsInsideLinksEqualBruteForceAndCatchFacePenetrations) {
+  const Fixture& f = fixture();
+  const PlanningScene scene = collisionScene(f);
+  experts::CollisionExpertOptions inside;
+  inside.points_in_links = true;
+  const auto with = experts::CollisionExpert(inside).prepare(scene);
+  const auto without = experts::CollisionExpert().prepare(scene);
+  Rng rng(22);
+  const std::size_t links = static_cast<std::size_t>(f.hand->description().numLinks());
+  std::vector<Grasp> g(300);
+  std::vector<Pose> poses, one;
+  const Eigen::VectorXd q = f.model->types.at(0).configuration.grasp();
+  for (auto& x : g) {
+    x.wrist = Pose(Vec3(rng.normal(0, 0.06), rng.normal(0, 0.06), rng.uniform(0.0, 0.14)), rng.uniformRotation());
+    x.joints = q;
+    f.hand->forwardKinematics(x.wrist, q, one);
+    poses.insert(poses.end(), one.begin(), one.end());
+  }
+  ExpertBatch b{0, g.data(), g.size(), poses.data()};
+  std::vector<double> fast(g.size()), ref(g.size()), base(g.size());
+  with->evaluate(b, fast.data());
+  with->evaluateReference(b, ref.data());
+  without->evaluate(b, base.data());
+  int caught = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_EQ(fast[i], ref[i]) << i;
+    EXPECT_LE(fast[i], base[i]) << i;
+    caught += fast[i] < base[i];
+  }
+  EXPECT_GT(caught, 0) << "no candidate where a cloud point inside a link is deeper than the link-point test";
+  // One point exactly: a link placed so that a cloud point is 3 mm inside its nearest face.
+  const auto& hd = f.hand->description();
+  std::size_t l = 0;
+  while (l < links && hd.links[l].collision.empty()) ++l;
+  ASSERT_LT(l, links);
+  const ConvexPolytope& piece = hd.links[l].collision.front();
+  const Vec3 x = scene.features.features.front().p;  // a cloud point
+  // The face whose plane is nearest the piece's centroid: put the point 3 mm behind it.
+  const Vec3 c = piece.centroid();
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < piece.planes.size(); ++k)
+    if (-(piece.planes[k].head<3>().dot(c) + piece.planes[k][3]) < -(piece.planes[best].head<3>().dot(c) + piece.planes[best][3]))
+      best = k;
+  const Vec3 n = piece.planes[best].head<3>();
+  const double to_face = -(n.dot(c) + piece.planes[best][3]);
+  ASSERT_GT(to_face, 0.003);
+  const Vec3 local = c + n * (to_face - 0.003);  // 3 mm inside that face, the nearest one
+  ASSERT_NEAR(piece.maxPlaneValue(local), -0.003, 1e-9);
+  Grasp one_g;
+  one_g.joints = q;
+  one_g.wrist = Pose::identity();
+  f.hand->forwardKinematics(one_g.wrist, q, one);
+  // Move the whole hand so that link l's frame maps `local` onto the cloud point x.
+  const Pose link_world = one[l];
+  const Vec3 shift = x - link_world.transform(local);
+  one_g.wrist = Pose(one_g.wrist.p + shift, one_g.wrist.q);
+  f.hand->forwardKinematics(one_g.wrist, q, one);
+  experts::CollisionExpertOptions only;
+  only.points_in_links = true;
+  only.approach_points.clear();
+  only.approach_weights.clear();
+  only.approach_inflation.clear();
+  const auto e = experts::CollisionExpert(only).prepare(scene);
+  ExpertBatch b1{0, &one_g, 1, one.data()};
+  double v = 0.0, vr = 0.0;
+  e->evaluate(b1, &v);
+  e->evaluateReference(b1, &vr);
+  EXPECT_EQ(v, vr);
+  // At least this point's 3 mm: log W <= -(e^{rate 0.003} - 1).
+  EXPECT_LE(v, -std::expm1(only.rate * 0.003) + 1e-12);
+}
+
 // The approach checks (the original's four path points with inflated links) only ever add a
 // penalty, and they do catch seeds whose grasp pose is clear but whose approach is not.
 TEST(CollisionFast, ApproachChecksOnlyAddPenaltiesAndCatchSome) {
