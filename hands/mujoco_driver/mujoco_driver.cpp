@@ -174,6 +174,16 @@ struct Scene {
     return links;
   }
   /// Deepest hand-object or hand-table penetration among MuJoCo's contacts (after mj_forward).
+  /// Deepest hand-object penetration among MuJoCo's contacts (the contacts' softness shows here).
+  double objectPenetration() const {
+    double deepest = 0;
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& c = d->contact[i];
+      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+      if ((b1 == object && body_link[b2] >= 0) || (b2 == object && body_link[b1] >= 0)) deepest = std::max(deepest, -c.dist);
+    }
+    return deepest;
+  }
   double contactPenetration() const {
     double deepest = 0;
     for (int i = 0; i < d->ncon; ++i) {
@@ -216,6 +226,11 @@ void Options::validate() const {
   if (condim != 3 && condim != 4 && condim != 6) bad("condim", "must be 3, 4 or 6");
   if (cone != "elliptic" && cone != "pyramidal") bad("cone", "must be elliptic or pyramidal");
   if (solver_iterations < 1) bad("solver_iterations", "must be >= 1");
+  if (!(contact_timeconst >= 2 * timestep && contact_timeconst <= 1))
+    bad("contact_timeconst", "must be in [2 timestep, 1] s (MuJoCo needs at least two steps per time constant)");
+  if (!(contact_dampratio > 0 && contact_dampratio <= 10)) bad("contact_dampratio", "must be in (0, 10]");
+  if (!(contact_solimp[0] > 0 && contact_solimp[0] <= contact_solimp[1] && contact_solimp[1] < 1 && contact_solimp[2] > 0))
+    bad("contact_solimp", "must be [dmin, dmax, width] with 0 < dmin <= dmax < 1 and width > 0 m");
   if (!(torque_limit >= 0)) bad("torque_limit", "must be >= 0");
   if (!(default_torque > 0)) bad("default_torque", "must be positive");
   if (!(kp > 0)) bad("kp", "must be positive");
@@ -329,7 +344,9 @@ std::string Driver::sceneXml(const ObjectModel& object) const {
     << "  <size njmax=\"4000\" nconmax=\"1000\"/>\n"
     << "  <default>\n"
     << "    <geom condim=\"" << o_.condim << "\" friction=\"" << num(o_.friction) << " " << num(o_.torsional_friction)
-    << " 0.0001\" margin=\"0\"/>\n"
+    << " 0.0001\" margin=\"0\" solref=\"" << num(o_.contact_timeconst) << " " << num(o_.contact_dampratio)
+    << "\" solimp=\"" << num(o_.contact_solimp[0]) << " " << num(o_.contact_solimp[1]) << " " << num(o_.contact_solimp[2])
+    << "\"/>\n"
     << "  </default>\n"
     << "  <asset>\n"
     << hand_assets_;
@@ -470,9 +487,9 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
     if (log::level() < log::Level::Debug) return;
     const Pose o = s.bodyPose(s.object), palm = s.bodyPose(s.palm), mc = s.mocapPose();
     char buf[400];
-    std::snprintf(buf, sizeof buf, "mujoco_driver: %s t=%.3f object (%.4f %.4f %.4f) palm (%.4f %.4f %.4f) mocap (%.4f %.4f %.4f) contacts %zu",
+    std::snprintf(buf, sizeof buf, "mujoco_driver: %s t=%.3f object (%.4f %.4f %.4f) palm (%.4f %.4f %.4f) mocap (%.4f %.4f %.4f) contacts %zu pen %.1f mm obj %.1f mm",
                   name, d->time, o.p.x(), o.p.y(), o.p.z(), palm.p.x(), palm.p.y(), palm.p.z(), mc.p.x(), mc.p.y(), mc.p.z(),
-                  s.touchingLinks().size());
+                  s.touchingLinks().size(), 1e3 * s.contactPenetration(), 1e3 * s.objectPenetration());
     std::string q;
     for (std::size_t j = 0; j < s.joint_qpos.size(); ++j) q += " " + num(std::round(d->qpos[s.joint_qpos[j]] * 1000) / 1000);
     log::debug(std::string(buf) + " q" + q);
@@ -533,6 +550,7 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
     }
   }
   r.grasp_contacts = linkNames(s.touchingLinks());
+  r.squeeze_penetration = s.objectPenetration();
   phase("squeezed");
   mjData* snapshot = mj_copyData(nullptr, m, d);
   struct DataFree {

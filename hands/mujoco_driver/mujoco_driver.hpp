@@ -2,6 +2,7 @@
 // ../shared/docs/evaluation.md in physics (docs/simulation.md). Private to the plugin and its tests
 // (the only header of the project that knows about MuJoCo is none: MuJoCo types stay in the .cpp).
 #pragma once
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,13 @@ struct Options {
   std::string cone = "elliptic";  ///< "elliptic" or "pyramidal"
   int solver_iterations = 50;
   bool multiccd = true;          ///< several contact points per convex pair (MuJoCo's multiccd flag)
+  /// Hand-object (and table) contact stiffness: MuJoCo's solref (time constant, damping ratio)
+  /// and solimp. MuJoCo's defaults (0.02 s; 0.9, 0.95, 0.001 m) let a 10 N squeeze sink the
+  /// fingers 5-12 mm into a 0.1 kg object, which then squeezes out like soap when lifted; these
+  /// keep it under 1 mm, as rigid objects and padded fingers do (docs/simulation.md).
+  double contact_timeconst = 0.005;  ///< s, at least 2 time steps
+  double contact_dampratio = 1.0;
+  std::array<double, 3> contact_solimp{0.95, 0.99, 0.001};
   // Hand actuation.
   double torque_limit = 0;       ///< N m for every actuator; 0: each joint's URDF effort limit (1 N m default)
   double default_torque = 1.0;   ///< N m where the URDF gives no effort limit

@@ -18,6 +18,11 @@ poegrasp::ParamSchema schema() {
   s.addInt("condim", d.condim).range(3, 6).withDoc("contact dimensionality: 3, 4 (with torsional friction) or 6");
   s.addString("cone", d.cone).oneOf({"elliptic", "pyramidal"}).withDoc("friction cone");
   s.addBool("multiccd", d.multiccd).withDoc("several contact points per convex-convex pair (MuJoCo multiccd flag)");
+  s.addDouble("contact_timeconst", d.contact_timeconst).range(1e-4, 1).withUnit("s")
+      .withDoc("contact solref time constant (MuJoCo's default 0.02 lets a 10 N squeeze sink fingers 5-12 mm into a light object)");
+  s.addDouble("contact_dampratio", d.contact_dampratio).range(1e-3, 10).withDoc("contact solref damping ratio");
+  s.addDoubleList("contact_solimp", {d.contact_solimp[0], d.contact_solimp[1], d.contact_solimp[2]})
+      .withDoc("contact solimp [dmin, dmax, width (m)]; MuJoCo's default [0.9, 0.95, 0.001]");
   s.addInt("solver_iterations", d.solver_iterations).range(1, 1000).withDoc("constraint solver iterations");
   s.addDouble("torque_limit", d.torque_limit).range(0, 100).withUnit("N m")
       .withDoc("actuator torque limit of every independent joint; 0: the URDF effort limits (1 N m: about 10 N at a fingertip)");
@@ -51,6 +56,14 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   auto hand = ctx.get<poegrasp::Hand>(p, "hand");
   Options o;
   o.friction = p.getDouble("friction");
+  o.contact_timeconst = p.getDouble("contact_timeconst");
+  o.contact_dampratio = p.getDouble("contact_dampratio");
+  {
+    const std::vector<double> si = p.getDoubleList("contact_solimp");
+    if (si.size() != 3)
+      throw poegrasp::InputError("mujoco_driver: contact_solimp: expected 3 numbers [dmin, dmax, width], got " + std::to_string(si.size()));
+    for (int k = 0; k < 3; ++k) o.contact_solimp[static_cast<std::size_t>(k)] = si[static_cast<std::size_t>(k)];
+  }
   o.torsional_friction = p.getDouble("torsional_friction");
   o.timestep = p.getDouble("timestep");
   o.noslip_iterations = static_cast<int>(p.getInt("noslip_iterations"));

@@ -129,6 +129,8 @@ TEST(MujocoDriver, PowerGraspOfATubeLifts) {
   EXPECT_EQ(r.outcome, ExecutionOutcome::Ok);
   EXPECT_GT(r.final_height, 0.10);
   EXPECT_LT(r.start_penetration, 1e-3);
+  // Stiff contacts: the 10 N squeeze sinks no finger more than 1.5 mm into the tube.
+  EXPECT_LT(r.squeeze_penetration, 1.5e-3) << executionResultSummary(r);
   // An enveloping grasp: palm, thumb and fingers all touch it.
   EXPECT_TRUE(contains(r.contacts, "palm")) << executionResultSummary(r);
   EXPECT_GE(r.contacts.size(), 5u) << executionResultSummary(r);
@@ -136,6 +138,21 @@ TEST(MujocoDriver, PowerGraspOfATubeLifts) {
   EXPECT_LT(r.hold_displacement, 0.02) << executionResultSummary(r);
   EXPECT_TRUE(r.disturbance.run);
   EXPECT_TRUE(r.disturbance.success) << executionResultSummary(r);
+}
+
+// MuJoCo's default contact softness (solref 0.02 s, solimp 0.9 0.95) lets the same squeeze sink
+// the fingers several millimetres into a 0.1 kg object; the driver's defaults are what keep it
+// rigid (docs/simulation.md).
+TEST(MujocoDriver, DefaultMujocoContactsAreSofterThanTheDrivers) {
+  mujoco_driver::Options soft;
+  soft.contact_timeconst = 0.02;
+  soft.contact_solimp = {0.9, 0.95, 0.001};
+  ExecutionRequest req = tubeGrasp();
+  req.options.disturbance = false;
+  const ExecutionResult a = mujoco_driver::Driver(dlrHand(), soft).execute(req);
+  const ExecutionResult b = driver().execute(req);
+  EXPECT_GT(a.squeeze_penetration, 2.0 * b.squeeze_penetration) << executionResultSummary(a) << executionResultSummary(b);
+  EXPECT_GT(a.squeeze_penetration, 2e-3) << executionResultSummary(a);
 }
 
 TEST(MujocoDriver, SameGraspTenCentimetresAwayNeverLifts) {

@@ -30,6 +30,7 @@ std::string executionResultToJson(const ExecutionResult& r, int indent) {
   j["reason"] = r.reason;
   j["units"] = "metres, radians, seconds; quaternions (w, x, y, z)";
   j["start_penetration"] = num(r.start_penetration);
+  j["squeeze_penetration"] = num(r.squeeze_penetration);
   j["hold_displacement"] = num(r.hold_displacement);
   j["hold_max_displacement"] = num(r.hold_max_displacement);
   j["hold_rotation"] = num(r.hold_rotation);
@@ -61,8 +62,8 @@ std::string executionResultSummary(const ExecutionResult& r) {
                 r.reason.c_str());
   s += buf;
   std::snprintf(buf, sizeof buf,
-                "start penetration %.1f mm; hold slip %.1f mm (max %.1f mm), rotation %.1f deg; final lowest point %.3f m\n",
-                1e3 * r.start_penetration, 1e3 * r.hold_displacement, 1e3 * r.hold_max_displacement,
+                "start penetration %.1f mm, after the squeeze %.1f mm; hold slip %.1f mm (max %.1f mm), rotation %.1f deg; final lowest point %.3f m\n",
+                1e3 * r.start_penetration, 1e3 * r.squeeze_penetration, 1e3 * r.hold_displacement, 1e3 * r.hold_max_displacement,
                 r.hold_rotation * 180.0 / M_PI, r.final_height);
   s += buf;
   auto list = [](const std::vector<std::string>& v) {

@@ -55,6 +55,7 @@ struct ExecutionResult {
   ExecutionOutcome outcome = ExecutionOutcome::NeverLifted;
   std::string reason;            ///< one line for people, e.g. "lowest point 0.002 m after the hold"
   double start_penetration = 0;  ///< m: deepest penetration of the hand into object or table at the pre-grasp
+  double squeeze_penetration = 0;  ///< m: deepest hand-object contact penetration after the squeeze (contact stiffness)
   double hold_displacement = 0;  ///< m: object displacement in the hand frame, end vs start of the hold
   double hold_max_displacement = 0;  ///< m: the largest during the hold
   double hold_rotation = 0;      ///< rad: object rotation in the hand frame, end vs start of the hold
