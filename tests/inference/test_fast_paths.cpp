@@ -227,6 +227,36 @@ TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {
   }
 }
 
+// The densities of a plan are built one per worker (Planner::buildScene): each has its own seed,
+// so 1 and 2 threads give the same kernels, weights and bandwidths, bit for bit.
+TEST(QueryDensityFast, SceneIdenticalWithOneAndTwoThreads) {
+  const Fixture& f = fixture();
+  PlannerOptions o1 = f.options, o2 = f.options;
+  o1.objective.threads = 1;
+  o2.objective.threads = 2;
+  const PlanningScene a = Planner(f.hand, f.experts, {}, o1).buildScene(f.model, f.features, 3);
+  const PlanningScene b = Planner(f.hand, f.experts, {}, o2).buildScene(f.model, f.features, 3);
+  ASSERT_EQ(a.densities.size(), b.densities.size());
+  std::size_t checked = 0;
+  for (std::size_t g = 0; g < a.densities.size(); ++g) {
+    ASSERT_EQ(a.densities[g].size(), b.densities[g].size());
+    for (std::size_t i = 0; i < a.densities[g].size(); ++i) {
+      const QueryDensity &x = a.densities[g][i], &y = b.densities[g][i];
+      ASSERT_EQ(x.size(), y.size());
+      EXPECT_EQ(x.link(), y.link());
+      EXPECT_EQ(x.sigmaP(), y.sigmaP());
+      EXPECT_EQ(x.rawWeightSum(), y.rawWeightSum());
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        EXPECT_EQ(x.weights()[j], y.weights()[j]);
+        EXPECT_EQ((x.kernels()[j].p - y.kernels()[j].p).norm(), 0.0);
+        EXPECT_EQ((x.kernels()[j].q.coeffs() - y.kernels()[j].q.coeffs()).norm(), 0.0);
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1u);
+}
+
 TEST(CollisionFast, GridEqualsBruteForcePenetration) {
   const Fixture& f = fixture();
   const PlanningScene scene = collisionScene(f);
