@@ -31,13 +31,15 @@ std::vector<Pose> nearPoses(const QueryDensity& d, int n) {
   }
   return s;
 }
+// Args: K_Q, sigma_p in mm, neighbour cap (0: none).
 void queryDensity(benchmark::State& st, bool reference) {
   const QueryDensity d = shell(static_cast<int>(st.range(0)), 1e-3 * static_cast<double>(st.range(1)));
+  const int cap = st.range(2);
   const auto s = nearPoses(d, 1024);
   std::size_t i = 0;
   for (auto _ : st) {
     const Pose& x = s[i++ & 1023];
-    benchmark::DoNotOptimize(reference ? d.logDensityReference(x) : d.logDensity(x));
+    benchmark::DoNotOptimize(reference ? d.logDensityReference(x, cap) : d.logDensity(x, cap));
   }
 }
 ConfigurationModel configModel() {
@@ -92,8 +94,13 @@ void forwardKinematics(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(forwardKinematics);
-BENCHMARK_CAPTURE(queryDensity, index, false)->Args({5000, 5})->Args({5000, 8})->Args({20000, 8})->Args({500, 8});
-BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5})->Args({5000, 8});
+BENCHMARK_CAPTURE(queryDensity, index, false)
+    ->Args({5000, 5, 0})->Args({5000, 8, 0})->Args({500, 8, 0})->Args({2000, 8, 0})->Args({20000, 8, 0});
+BENCHMARK_CAPTURE(queryDensity, index_cap100, false)
+    ->Args({500, 8, 100})->Args({2000, 8, 100})->Args({5000, 8, 100})->Args({20000, 8, 100});
+BENCHMARK_CAPTURE(queryDensity, index_cap20, false)
+    ->Args({500, 8, 20})->Args({2000, 8, 20})->Args({5000, 8, 20})->Args({20000, 8, 20});
+BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);
 BENCHMARK_CAPTURE(marginal, fast, false)->Arg(1000);

@@ -3,12 +3,21 @@
 #include <algorithm>
 #include <cmath>
 
+#include "poegrasp/core/error.hpp"
+#include "poegrasp/inference/query_density.hpp"
+
 namespace poegrasp::experts {
+
+void ContactExpertOptions::validate() const {
+  if (max_neighbours < 0 || max_neighbours > QueryDensity::kMaxNeighbours)
+    throw InputError("contact expert 'max_neighbours': must be in [0, " + std::to_string(QueryDensity::kMaxNeighbours) + "]");
+}
+
 namespace {
 
 class PreparedContact : public PreparedExpert {
  public:
-  PreparedContact(const PlanningScene& scene, ContactExpertOptions o) : scene_(scene) {
+  PreparedContact(const PlanningScene& scene, ContactExpertOptions o) : scene_(scene), cap_(o.max_neighbours) {
     for (const auto& type : scene.densities) {
       double mx = 0.0;
       for (const auto& q : type) mx = std::max(mx, q.rawWeightSum());
@@ -34,13 +43,14 @@ class PreparedContact : public PreparedExpert {
       const std::size_t link = static_cast<std::size_t>(dens[i].link());
       for (std::size_t k = 0; k < b.size; ++k) {
         const Pose& p = b.link_poses[k * links_ + link];
-        out[k] += off[i] + (reference ? dens[i].logDensityReference(p) : dens[i].logDensity(p));
+        out[k] += off[i] + (reference ? dens[i].logDensityReference(p, cap_) : dens[i].logDensity(p, cap_));
       }
     }
   }
   const PlanningScene& scene_;
   std::vector<std::vector<double>> offsets_;
   std::size_t links_ = 0;
+  int cap_ = 0;
 };
 
 }  // namespace

@@ -9,11 +9,16 @@ struct ContactExpertOptions {
   /// Scale each density by its raw weight sum relative to the type's largest (the original's
   /// way of comparing densities within a type, reference-parameters.md). Off: the paper's Eq. 23.
   bool weight_by_match = false;
+  /// Sum only the k kernels nearest to each link pose (among those within the cut-off), the
+  /// paper's suggestion for speed (Sec. 4.2, 8.1) and the original code's k-d radius search with
+  /// at most 100 results; 0 sums every kernel within the cut-off (Eq. 21 as written). [0, 1000]
+  int max_neighbours = 0;
+  void validate() const;
 };
 
 class ContactExpert : public Expert {
  public:
-  explicit ContactExpert(ContactExpertOptions options = {}) : options_(options) {}
+  explicit ContactExpert(ContactExpertOptions options = {}) : options_(options) { options_.validate(); }
   ExpertTerm term() const override { return ExpertTerm::Contact; }
   std::shared_ptr<const PreparedExpert> prepare(const PlanningScene& scene) const override;
 

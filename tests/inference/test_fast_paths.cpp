@@ -5,6 +5,7 @@
 // prunes at most K_C e^-25 of the density (absolute log difference below 1e-7).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "experts/collision/collision_expert.hpp"
@@ -29,7 +30,7 @@ namespace {
 
 Quat neg(const Quat& q) { return Quat(-q.w(), -q.x(), -q.y(), -q.z()); }
 
-QueryDensity randomDensity(int n, double sigma_p, double kappa, std::uint64_t seed) {
+QueryDensity randomDensity(int n, double sigma_p, double kappa, std::uint64_t seed, double cutoff = 25.0) {
   Rng rng(seed);
   std::vector<Pose> poses;
   std::vector<double> w;
@@ -38,7 +39,14 @@ QueryDensity randomDensity(int n, double sigma_p, double kappa, std::uint64_t se
     poses.emplace_back(0.05 * rng.unitVector() + Vec3(0.001 * rng.normal(), 0, 0), rng.uniformRotation());
     w.push_back(0.1 + rng.uniform());
   }
-  return QueryDensity(0, poses, w, sigma_p, kappa, 25.0);
+  return QueryDensity(0, poses, w, sigma_p, kappa, cutoff);
+}
+
+// Poses anywhere around the shell (even i) or near a kernel (odd i).
+Pose testPose(const QueryDensity& d, Rng& rng, int i) {
+  if (i % 2 == 0) return Pose(0.07 * rng.unitVector() * rng.uniform(), rng.uniformRotation());
+  const Pose& k = d.kernels()[rng.index(d.size())];
+  return Pose(sampleGaussian3(rng, k.p, d.sigmaP()), sampleVmf(rng, k.q, d.kappa()));
 }
 
 void expectClose(double fast, double ref, double rel) {
@@ -68,6 +76,48 @@ TEST(QueryDensityFast, MatchesBruteForceOnRandomAndNearKernelPoses) {
       EXPECT_GE(d.logDensity(s), d.floorLog());
     }
   }
+}
+
+// The default cut-off (e^-12) and the original's (e^-25), with orientations concentrated as on a
+// real object (kappa 200 kernels around a few directions) as well as uniform: the tree's
+// orientation cones must never drop a kernel the reference keeps.
+TEST(QueryDensityFast, MatchesBruteForceAtBothCutoffsAndClusteredOrientations) {
+  for (double cutoff : {12.0, 25.0}) {
+    Rng rng(13);
+    std::vector<Pose> poses;
+    std::vector<double> w;
+    const Quat axes[3] = {Quat::Identity(), rng.uniformRotation(), rng.uniformRotation()};
+    for (int i = 0; i < 4000; ++i)
+      poses.emplace_back(0.05 * rng.unitVector(), sampleVmf(rng, axes[i % 3], i % 2 ? 200.0 : 50.0)),
+          w.push_back(0.1 + rng.uniform());
+    const QueryDensity d(0, poses, w, 0.006, 200.0, cutoff);
+    for (int i = 0; i < 600; ++i) {
+      const Pose s = testPose(d, rng, i);
+      expectClose(d.logDensity(s), d.logDensityReference(s), 1e-12);
+    }
+  }
+}
+
+// The neighbour cap (the paper's k nearest): the tree's k-nearest search equals the brute-force
+// selection of the k smallest distances, whether or not the cap binds, and a cap above the count
+// within the cut-off changes nothing.
+TEST(QueryDensityFast, CappedMatchesCappedReference) {
+  const QueryDensity d = randomDensity(20000, 0.008, 200.0, 17, 12.0);
+  Rng rng(19);
+  int bound = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Pose s = testPose(d, rng, i);
+    const double all = d.logDensityReference(s);
+    for (int k : {1, 3, 20, 100}) {
+      const double ref = d.logDensityReference(s, k);
+      expectClose(d.logDensity(s, k), ref, 1e-12);
+      EXPECT_LE(ref, all + 1e-12);  // fewer terms, never more density
+      bound += k == 20 && ref < all;
+    }
+    expectClose(d.logDensity(s, QueryDensity::kMaxNeighbours), d.logDensityReference(s, QueryDensity::kMaxNeighbours), 1e-12);
+    EXPECT_EQ(d.logDensityReference(s, 100000), all);
+  }
+  EXPECT_GT(bound, 50);  // the cap really binds on near-kernel poses
 }
 
 TEST(QueryDensityFast, FarPoseGetsTheFloor) {
@@ -193,6 +243,33 @@ TEST(ObjectiveFast, FastExpertsMatchReferencesOnRealCandidates) {
     EXPECT_EQ(fast[i].log_collision, ref[i].log_collision);
     expectClose(fast[i].log_normalised, ref[i].log_normalised, 1e-6);
   }
+}
+
+// The same with the contact expert's neighbour cap: fast and reference apply one rule, so the
+// values agree and the top-10 ranking is the same.
+TEST(ObjectiveFast, CappedContactExpertMatchesReference) {
+  const Fixture& f = fixture();
+  experts::ContactExpertOptions co;
+  co.max_neighbours = 10;
+  const std::vector<std::shared_ptr<const Expert>> ex{std::make_shared<experts::ContactExpert>(co),
+                                                      std::make_shared<experts::ConfigurationExpert>()};
+  const Planner planner(f.hand, ex, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  const Objective objective(scene, ex, f.options.objective);
+  std::vector<Grasp> fast = planner.seedGrasps(scene, 300, 4);
+  std::vector<Grasp> ref = fast;
+  objective.evaluateSelection(fast);
+  objective.evaluateSelectionReference(ref);
+  for (std::size_t i = 0; i < fast.size(); ++i) expectClose(fast[i].log_normalised, ref[i].log_normalised, 1e-10);
+  auto top10 = [](std::vector<Grasp> g) {
+    std::stable_sort(g.begin(), g.end(), [](const Grasp& a, const Grasp& b) { return a.log_normalised > b.log_normalised; });
+    std::vector<std::uint64_t> ids;
+    for (std::size_t i = 0; i < 10; ++i) ids.push_back(g[i].id);
+    return ids;
+  };
+  EXPECT_EQ(top10(fast), top10(ref));
+  co.max_neighbours = QueryDensity::kMaxNeighbours + 1;
+  EXPECT_THROW(experts::ContactExpert{co}, InputError);
 }
 
 TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {

@@ -38,125 +38,321 @@ QueryDensity::QueryDensity(int link, std::vector<Pose> kernels, std::vector<doub
   log_norm_ = normalised ? -3.0 * (std::log(sigma_p_) + 0.5 * std::log(2.0 * M_PI)) + logVmfC4(kappa_) + kappa_ - std::log(2.0)
                          : 0.0;
   floor_log_ = log_norm_ - std::log(static_cast<double>(poses_.size())) - cutoff_;
-  buildGrid();
+  buildTree();
 }
 
-void QueryDensity::buildGrid() {
-  // A kernel can pass the cut-off only if its position term alone does:
-  // |dp|^2 / (2 sigma^2) <= cutoff, i.e. |dp| <= r = sigma sqrt(2 cutoff).
-  // With cells of side r / 2 the kernels within r of a query lie in the cells of a 5 x 5 x 5
-  // block whose nearest point is within r; fewer kernels are scanned than with 27 cells of r.
-  const double radius = sigma_p_ * std::sqrt(2.0 * cutoff_);
-  double cell = 0.5 * radius;
-  radius_ = radius;
-  Eigen::AlignedBox3d box;
-  for (const Pose& k : poses_) box.extend(k.p);
-  const Vec3 extent = box.sizes();
-  // Never more than 64 cells per axis (a few kernels far apart would waste memory otherwise).
-  cell = std::max(cell, extent.maxCoeff() / 64.0);
-  inv_cell_ = 1.0 / cell;
-  grid_origin_ = box.min();
-  nx_ = static_cast<int>(extent.x() * inv_cell_) + 1;
-  ny_ = static_cast<int>(extent.y() * inv_cell_) + 1;
-  nz_ = static_cast<int>(extent.z() * inv_cell_) + 1;
-  const std::size_t cells = static_cast<std::size_t>(nx_) * ny_ * nz_;
-  std::vector<std::uint32_t> cell_of(poses_.size());
-  std::vector<std::uint32_t> count(cells + 1, 0);
-  for (std::size_t j = 0; j < poses_.size(); ++j) {
-    const Vec3 c = (poses_[j].p - grid_origin_) * inv_cell_;
-    const int ix = std::min(nx_ - 1, static_cast<int>(c.x())), iy = std::min(ny_ - 1, static_cast<int>(c.y())),
-              iz = std::min(nz_ - 1, static_cast<int>(c.z()));
-    cell_of[j] = static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ny_ + iy) * nx_ + ix);
-    ++count[cell_of[j] + 1];
+namespace {
+// Kernels per leaf of the tree: small enough that a leaf's bound prunes, large enough that the
+// per-node bound (a box distance, a 4-D dot product and a square root) is paid once per several
+// kernels (docs/performance.md, micro-benchmarks).
+constexpr std::uint32_t kLeafSize = 32;
+// Nodes are pruned only when their bound exceeds the threshold by this much (in units of d2):
+// the bound and the kernel distance are rounded differently, and a kernel at the threshold must
+// never be lost to rounding (it would change a value by ~e^-12 relative). The cone radius gets
+// its own margin below.
+constexpr double kSlack = 1e-9;
+constexpr int kStackSize = 128;  // > tree depth + 1 (median splits: depth <= 18 for 1e6 kernels)
+using Vec4 = Eigen::Vector4d;
+Vec4 wxyz(const Quat& q) { return Vec4(q.w(), q.x(), q.y(), q.z()); }
+}  // namespace
+
+// For a kernel of node n: |dp| >= the distance from s to the box, and, with theta the angle from
+// s to the cone axis c (cos theta = |c.s|) and rho the cone's radius, the angle from s to the
+// kernel's orientation is >= theta - rho, so |q.s| <= cos(theta - rho) = |c.s| cos rho +
+// sqrt(1 - |c.s|^2) sin rho when theta > rho, and <= 1 otherwise.
+inline double QueryDensity::lowerBound(const Node& n, const double* s, double a) const {
+  double g2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const double g = std::max({0.0, double(n.lo[d]) - s[d], s[d] - double(n.hi[d])});
+    g2 += g * g;
   }
-  for (std::size_t c = 0; c < cells; ++c) count[c + 1] += count[c];
-  cell_begin_ = count;
+  const double t = std::min(1.0, std::abs(double(n.c[0]) * s[3] + double(n.c[1]) * s[4] + double(n.c[2]) * s[5] +
+                                          double(n.c[3]) * s[6]));
+  const double cr = n.cos_rho, sr = n.sin_rho;
+  const double u = t >= cr ? 1.0 : t * cr + std::sqrt(1.0 - t * t) * sr;
+  return a * g2 + kappa_ * (1.0 - std::min(1.0, u));
+}
+
+// A median-split tree over the kernels (Sec. 8.1's nearest-neighbour search over kernels). The
+// position grid it replaces bounded position only, and the orientation term then rejected 89 % of
+// the kernels it returned (docs/performance.md); here every node also bounds orientation, by a
+// cone around a mean quaternion. Deterministic: nth_element with ties broken by kernel index.
+void QueryDensity::buildTree() {
   const std::size_t n = poses_.size();
-  for (auto* v : {&px_, &py_, &pz_, &qw_, &qx_, &qy_, &qz_, &lw_}) v->resize(n);
-  std::vector<std::uint32_t> fill(cell_begin_.begin(), cell_begin_.end() - 1);
-  for (std::size_t j = 0; j < n; ++j) {  // counting sort: stable, so the order is deterministic
-    const std::uint32_t at = fill[cell_of[j]]++;
-    const Pose& k = poses_[j];
-    px_[at] = k.p.x();
-    py_[at] = k.p.y();
-    pz_[at] = k.p.z();
-    qw_[at] = k.q.w();
-    qx_[at] = k.q.x();
-    qy_[at] = k.q.y();
-    qz_[at] = k.q.z();
-    lw_[at] = log_weights_[j];
+  const double sa = 1.0 / (std::sqrt(2.0) * sigma_p_);
+  std::vector<std::uint32_t> idx(n);
+  for (std::size_t j = 0; j < n; ++j) idx[j] = static_cast<std::uint32_t>(j);
+  std::vector<Vec4> quats(n);
+  for (std::size_t j = 0; j < n; ++j) quats[j] = wxyz(poses_[j].q);
+  nodes_.clear();
+  nodes_.reserve(4 * (n / kLeafSize + 1));
+  Node root;
+  root.begin = 0;
+  root.end = static_cast<std::uint32_t>(n);
+  nodes_.push_back(root);
+  std::vector<std::size_t> todo{0};
+  while (!todo.empty()) {
+    const std::size_t id = todo.back();
+    todo.pop_back();
+    Node nd = nodes_[id];
+    const std::uint32_t b = nd.begin, e = nd.end;
+    Eigen::AlignedBox3d box;
+    for (std::uint32_t k = b; k < e; ++k) box.extend(poses_[idx[k]].p);
+    // Nodes are stored in single precision (64 bytes, one cache line: the bounds are most of the
+    // search's cost), every figure rounded outwards so the bound stays a lower bound.
+    for (int d = 0; d < 3; ++d) {
+      nd.lo[d] = std::nextafter(static_cast<float>(box.min()[d]), -INFINITY);
+      nd.hi[d] = std::nextafter(static_cast<float>(box.max()[d]), INFINITY);
+    }
+    // Cone axis: the mean of the orientations, each with its sign aligned to the current axis
+    // (two passes from the first kernel's); any axis gives a valid bound, a central one a tight one.
+    Vec4 c = quats[idx[b]];
+    for (int pass = 0; pass < 2; ++pass) {
+      Vec4 m = Vec4::Zero();
+      for (std::uint32_t k = b; k < e; ++k) m += c.dot(quats[idx[k]]) >= 0 ? quats[idx[k]] : Vec4(-quats[idx[k]]);
+      if (m.norm() > 1e-12) c = m.normalized();
+    }
+    // The stored axis is c in single precision scaled to a norm >= 1, so that |c.s| over-estimates
+    // the cosine to the unit axis (a conservative bound); the radius is measured from that axis.
+    Eigen::Vector4f cf = (c * (1.0 + 4e-7)).cast<float>();
+    while (cf.cast<double>().norm() < 1.0) cf *= 1.0f + 1e-7f;
+    const Vec4 axis = cf.cast<double>().normalized();
+    double min_dot = 1.0;
+    for (std::uint32_t k = b; k < e; ++k) min_dot = std::min(min_dot, std::abs(axis.dot(quats[idx[k]])));
+    // 1e-6 rad of margin: acos is ill-conditioned near 1 (an error of 1e-16 in the dot product
+    // moves the angle by ~1e-8) and cos, sin are stored to 6e-8; a cone too narrow by rounding
+    // could drop a kernel.
+    const double rho = std::acos(std::min(1.0, min_dot)) + 1e-6;
+    for (int d = 0; d < 4; ++d) nd.c[d] = cf[d];
+    nd.cos_rho = rho >= 0.5 * M_PI ? 0.0f : static_cast<float>(std::cos(rho));
+    nd.sin_rho = rho >= 0.5 * M_PI ? 1.0f : static_cast<float>(std::sin(rho));
+    if (e - b > kLeafSize) {
+      // Split on position (the box's longest side) or orientation, whichever spreads more in
+      // units of the kernel distance: sqrt(a) times the half side, against sqrt(kappa (1 - cos
+      // rho)) for the cone. An orientation split is a ball-tree split: two far-apart orientations
+      // A (the farthest from the axis) and B (the farthest from A), each kernel keyed by
+      // |q.B| - |q.A|, so that both halves get narrower cones (halving the range of one
+      // quaternion component leaves them nearly as wide).
+      int dim = 0;
+      const Vec3 side = box.sizes();
+      for (int d = 1; d < 3; ++d)
+        if (side[d] > side[dim]) dim = d;
+      const double pos_spread = 0.5 * sa * side[dim];
+      const double rot_spread = std::sqrt(kappa_ * (1.0 - std::min(1.0, min_dot)));
+      Vec4 qa = c, qb = c;
+      if (rot_spread > pos_spread) {
+        dim = 3;
+        auto farthest = [&](const Vec4& from) {
+          double lo = 2.0;
+          Vec4 out = from;
+          for (std::uint32_t k = b; k < e; ++k) {
+            const double t = std::abs(from.dot(quats[idx[k]]));
+            if (t < lo) lo = t, out = quats[idx[k]];
+          }
+          return out;
+        };
+        qa = farthest(c);
+        qb = farthest(qa);
+      }
+      auto key = [&](std::uint32_t j) {
+        if (dim < 3) return poses_[j].p[dim];
+        return std::abs(quats[j].dot(qb)) - std::abs(quats[j].dot(qa));
+      };
+      const std::uint32_t mid = b + (e - b) / 2;
+      std::nth_element(idx.begin() + b, idx.begin() + mid, idx.begin() + e, [&](std::uint32_t x, std::uint32_t y) {
+        const double kx = key(x), ky = key(y);
+        return kx < ky || (kx == ky && x < y);
+      });
+      Node l, r;
+      l.begin = b;
+      l.end = mid;
+      r.begin = mid;
+      r.end = e;
+      nd.left = static_cast<std::int32_t>(nodes_.size());
+      nodes_.push_back(l);
+      nodes_.push_back(r);
+      todo.push_back(static_cast<std::size_t>(nd.left) + 1);
+      todo.push_back(static_cast<std::size_t>(nd.left));
+    }
+    nodes_[id] = nd;
   }
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  origin_ = Vec3(0.5 * (double(nodes_[0].lo[0]) + nodes_[0].hi[0]), 0.5 * (double(nodes_[0].lo[1]) + nodes_[0].hi[1]),
+                 0.5 * (double(nodes_[0].lo[2]) + nodes_[0].hi[2]));
+  // Leaf-blocked structure of arrays: leaf [b, e) holds its m = e - b kernels' P_x, P_y, P_z,
+  // Q_w, Q_x, Q_y, Q_z and c as eight runs of m doubles at block_[8 b]: one contiguous stretch
+  // per leaf (prefetched as one stream) that the distance loop reads with unit stride.
+  block_.assign(8 * n, 0.0);
+  lw_.resize(n);
+  order_ = idx;
+  for (const Node& leaf : nodes_) {
+    if (leaf.left >= 0) continue;
+    const std::uint32_t m = leaf.end - leaf.begin;
+    double* base = &block_[8 * static_cast<std::size_t>(leaf.begin)];
+    for (std::uint32_t i = 0; i < m; ++i) {
+      const std::uint32_t j = idx[leaf.begin + i];
+      const Pose& k = poses_[j];
+      const Vec3 p = k.p - origin_;
+      const double v[8] = {2.0 * a * p.x(), 2.0 * a * p.y(), 2.0 * a * p.z(), kappa_ * k.q.w(),
+                           kappa_ * k.q.x(), kappa_ * k.q.y(), kappa_ * k.q.z(), a * p.squaredNorm() + kappa_};
+      for (int comp = 0; comp < 8; ++comp) base[comp * m + i] = v[comp];
+    }
+  }
+  for (std::size_t at = 0; at < n; ++at) lw_[at] = log_weights_[idx[at]];
 }
 
-// log Q(s) over the kernels passing the cut-off d2 = |dp|^2 / (2 sigma^2) + kappa (1 - |q.q'|)
-// <= cutoff: all of them (kAll, the reference) or those of the grid cells within the position
-// radius of s (the same set: a kernel outside those cells fails the position term alone). Both
-// visit the kernels in the same (sorted) order. The terms w_j e^{-d2} are summed directly: the
-// weights are normalised (log w_j <= 0) and d2 <= cutoff, so no term overflows and only the
-// placeholder weights of Alg. 1's failed samples (1e-300) can underflow. The fast path
-// collects the terms' exponents and sums them in blocks with the inline expNonPositive (a few
-// ulp from std::exp, which the reference keeps: test_fast_paths bounds the difference).
-template <bool kAll>
-double QueryDensity::evaluate(const Pose& s) const {
-  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
-  const double x = s.p.x(), y = s.p.y(), z = s.p.z();
-  const double w = s.q.w(), qx = s.q.x(), qy = s.q.y(), qz = s.q.z();
-  constexpr int kBlock = 64;
-  double exponents[kBlock];
-  int pending = 0;
-  double sum = 0.0;
-  auto flush = [&] {
-    for (int i = 0; i < pending; ++i) sum += kAll ? std::exp(exponents[i]) : expNonPositive(exponents[i]);
-    pending = 0;
-  };
-  auto scan = [&](std::uint32_t begin, std::uint32_t end) {
-    for (std::uint32_t j = begin; j < end; ++j) {
-      const double dx = px_[j] - x, dy = py_[j] - y, dz = pz_[j] - z;
-      const double dp = a * (dx * dx + dy * dy + dz * dz);
-      if (dp > cutoff_) continue;
-      const double dot = std::abs(qw_[j] * w + qx_[j] * qx + qy_[j] * qy + qz_[j] * qz);
-      const double d2 = dp + kappa_ * (1.0 - std::min(1.0, dot));
-      if (d2 > cutoff_) continue;
-      exponents[pending++] = lw_[j] - d2;
-      if (pending == kBlock) flush();
-    }
-  };
-  if (kAll) {
-    scan(0, static_cast<std::uint32_t>(px_.size()));
-  } else {
-    const Vec3 c = (s.p - grid_origin_) * inv_cell_;
-    const int reach = static_cast<int>(std::ceil(radius_ * inv_cell_));
-    const int cx = static_cast<int>(std::floor(c.x())), cy = static_cast<int>(std::floor(c.y())),
-              cz = static_cast<int>(std::floor(c.z()));
-    const double r2 = radius_ * radius_ * inv_cell_ * inv_cell_;  // in cell units
-    // Squared distance (cell units) from the query to the nearest point of cell index i on one axis.
-    auto gap = [](double q, int i) {
-      const double d = q < i ? i - q : (q > i + 1 ? q - (i + 1) : 0.0);
-      return d * d;
-    };
-    for (int k = std::max(0, cz - reach); k <= std::min(nz_ - 1, cz + reach); ++k) {
-      const double gk = gap(c.z(), k);
-      if (gk > r2) continue;
-      for (int j = std::max(0, cy - reach); j <= std::min(ny_ - 1, cy + reach); ++j) {
-        const double gj = gk + gap(c.y(), j);
-        if (gj > r2) continue;
-        // The cells of one row within reach form one contiguous run of the sorted kernels.
-        int i0 = std::max(0, cx - reach), i1 = std::min(nx_ - 1, cx + reach);
-        while (i0 <= i1 && gj + gap(c.x(), i0) > r2) ++i0;
-        while (i1 >= i0 && gj + gap(c.x(), i1) > r2) --i1;
-        if (i0 > i1) continue;
-        const std::size_t row = (static_cast<std::size_t>(k) * ny_ + j) * nx_;
-        scan(cell_begin_[row + i0], cell_begin_[row + i1 + 1]);
-      }
-    }
-  }
-  flush();
+double QueryDensity::finish(double sum) const {
   if (!(sum > 0.0)) return floor_log_;
   return std::max(floor_log_, log_norm_ + std::log(sum));
 }
 
-double QueryDensity::logDensity(const Pose& s) const { return evaluate<false>(s); }
-double QueryDensity::logDensityReference(const Pose& s) const { return evaluate<true>(s); }
+// The kernel distance of Eq. 21's terms, w_j e^{-d2}, d2 = |dp|^2 / (2 sigma^2) + kappa (1 - |q.q'|)
+// (|.| because q and -q are one rotation), for the kernels of leaf n into d2. Expanded as
+// d2 = c_j + a |x|^2 - P_j.x - |Q_j.q'| with P_j = 2 a p_j, Q_j = kappa q_j and
+// c_j = a |p_j|^2 + kappa, positions relative to the kernels' centre origin_ so that no large
+// terms cancel (the rounding stays ~1e-15 in d2): 15 operations per kernel instead of 22, in a
+// loop the compiler vectorises (unit stride, no aliasing, no branches). The reference keeps the
+// direct form, so the two differ by rounding only.
+inline void QueryDensity::leafDistances(const Node& n, const double* r, double ax2, double* d2) const {
+  const std::uint32_t m = n.end - n.begin;
+  const double* __restrict base = &block_[8 * static_cast<std::size_t>(n.begin)];
+  const double *__restrict px = base, *__restrict py = base + m, *__restrict pz = base + 2 * m,
+               *__restrict qw = base + 3 * m, *__restrict qx = base + 4 * m, *__restrict qy = base + 5 * m,
+               *__restrict qz = base + 6 * m, *__restrict cc = base + 7 * m;
+  for (std::uint32_t i = 0; i < m; ++i)
+    d2[i] = cc[i] + ax2 - (px[i] * r[0] + py[i] * r[1] + pz[i] * r[2]) -
+            std::abs(qw[i] * r[3] + qx[i] * r[4] + qy[i] * r[5] + qz[i] * r[6]);
+}
+
+// The children of inner node n whose bounds are within limit, the nearer one on top (visited
+// first: with a cap, near kernels found early shrink the threshold sooner).
+inline void QueryDensity::pushChildren(const Node& n, const double* s, double a, double limit, StackEntry* stack,
+                                       int& top) const {
+  const double bl = lowerBound(nodes_[static_cast<std::size_t>(n.left)], s, a);
+  const double br = lowerBound(nodes_[static_cast<std::size_t>(n.left) + 1], s, a);
+  const StackEntry l{n.left, bl}, r{n.left + 1, br};
+  const StackEntry& near = bl <= br ? l : r;
+  const StackEntry& far = bl <= br ? r : l;
+  if (far.bound <= limit) stack[top++] = far;
+  if (near.bound <= limit) stack[top++] = near;
+}
+
+namespace {
+struct Neighbour {  // trivially constructible: the cap's heap lives uninitialised on the stack
+  double d2;
+  std::uint32_t j;     // kernel index: tree order in the fast path, kernels() order in the reference
+  std::uint32_t rank;  // kernels() index, the tie-break of both
+};
+bool nearer(const Neighbour& x, const Neighbour& y) { return x.d2 < y.d2 || (x.d2 == y.d2 && x.rank < y.rank); }
+}  // namespace
+
+// log Q(s) over the kernels with d2 <= cutoff (and, with a cap, the k nearest of them). Depth
+// first over the tree, nearer child first; a node is skipped when its lower bound exceeds the
+// threshold: the cut-off, or with a full cap the k-th nearest distance found so far (so the search
+// radius shrinks as K_Q grows and the cost stays near k + log K_Q). Terms w_j e^{-d2} are summed
+// directly: the weights are normalised (log w_j <= 0) and d2 <= cutoff, so nothing overflows,
+// and the inline expNonPositive is within a few ulp of std::exp (the reference's): test_fast_paths.
+double QueryDensity::logDensity(const Pose& pose, int cap) const {
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  // Bounds in world coordinates (s), kernel distances relative to origin_ (r, ax2).
+  const double s[7] = {pose.p.x(), pose.p.y(), pose.p.z(), pose.q.w(), pose.q.x(), pose.q.y(), pose.q.z()};
+  const Vec3 rel = pose.p - origin_;
+  const double r[7] = {rel.x(), rel.y(), rel.z(), s[3], s[4], s[5], s[6]};
+  const double ax2 = a * rel.squaredNorm();
+  StackEntry stack[kStackSize];
+  int top = 0;
+  const double root_bound = lowerBound(nodes_[0], s, a);
+  if (root_bound > cutoff_ + kSlack) return floor_log_;
+  stack[top++] = {0, root_bound};
+  if (cap <= 0) {
+    constexpr int kBlock = 64;
+    double exponents[kBlock + kLeafSize];
+    int pending = 0;
+    double sum = 0.0;
+    const double limit = cutoff_ + kSlack;
+    while (top > 0) {
+      const Node& n = nodes_[static_cast<std::size_t>(stack[--top].node)];
+      if (n.left < 0) {
+        // The distances (a loop the compiler vectorises), then a branch-free compaction: every
+        // exponent is written, the count advances only within the cut-off (a branch here is
+        // mispredicted about half the time).
+        const std::uint32_t m = n.end - n.begin;
+        double d2[kLeafSize];
+        leafDistances(n, r, ax2, d2);
+        for (std::uint32_t i = 0; i < m; ++i) {
+          exponents[pending] = lw_[n.begin + i] - d2[i];
+          pending += d2[i] <= cutoff_;
+        }
+        if (pending >= kBlock) {
+          for (int i = 0; i < pending; ++i) sum += expNonPositive(exponents[i]);
+          pending = 0;
+        }
+        continue;
+      }
+      pushChildren(n, s, a, limit, stack, top);
+    }
+    for (int i = 0; i < pending; ++i) sum += expNonPositive(exponents[i]);
+    return finish(sum);
+  }
+  // Capped: the candidates within the threshold are collected branch-free; whenever 2k have
+  // piled up, nth_element keeps the k nearest and the threshold drops to the k-th distance (ties
+  // stay in: they are settled by index at the end), so nodes farther than that are skipped.
+  // Amortised O(1) per candidate, against O(log k) and a mispredicted branch for a heap.
+  const std::uint32_t k = static_cast<std::uint32_t>(std::min(cap, kMaxNeighbours));
+  Neighbour buf[2 * kMaxNeighbours + kLeafSize];
+  std::uint32_t count = 0;
+  double tau = cutoff_;
+  const auto by_distance = [this](const Neighbour& x, const Neighbour& y) {
+    return x.d2 < y.d2 || (x.d2 == y.d2 && order_[x.j] < order_[y.j]);
+  };
+  while (top > 0) {
+    const StackEntry en = stack[--top];
+    if (en.bound > tau + kSlack) continue;  // tau may have dropped since the push
+    const Node& n = nodes_[static_cast<std::size_t>(en.node)];
+    if (n.left < 0) {
+      double d2[kLeafSize];
+      leafDistances(n, r, ax2, d2);
+      for (std::uint32_t i = 0; i < n.end - n.begin; ++i) {
+        buf[count] = {d2[i], n.begin + i, 0};
+        count += d2[i] <= tau;
+      }
+      if (count >= 2 * k) {
+        std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
+        count = k;
+        tau = buf[k - 1].d2;
+      }
+      continue;
+    }
+    pushChildren(n, s, a, tau + kSlack, stack, top);
+  }
+  if (count > k) {
+    std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
+    count = k;
+  }
+  double sum = 0.0;
+  for (std::uint32_t i = 0; i < count; ++i) sum += expNonPositive(lw_[buf[i].j] - buf[i].d2);
+  return finish(sum);
+}
+
+// Brute force over kernels() in their own order, with the direct form of the kernel distance and
+// std::exp; the same cut-off and cap rule. Shares nothing with the fast path but the weights.
+double QueryDensity::logDensityReference(const Pose& pose, int cap) const {
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  std::vector<Neighbour> within;
+  for (std::size_t j = 0; j < poses_.size(); ++j) {
+    const Pose& k = poses_[j];
+    const double dot = std::abs(k.q.w() * pose.q.w() + k.q.x() * pose.q.x() + k.q.y() * pose.q.y() + k.q.z() * pose.q.z());
+    const double d2 = a * (k.p - pose.p).squaredNorm() + kappa_ * (1.0 - std::min(1.0, dot));
+    if (d2 <= cutoff_) within.push_back({d2, static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(j)});
+  }
+  if (cap > 0 && within.size() > static_cast<std::size_t>(cap)) {
+    std::nth_element(within.begin(), within.begin() + cap, within.end(), nearer);
+    within.resize(static_cast<std::size_t>(cap));
+  }
+  double sum = 0.0;
+  for (const Neighbour& x : within) sum += std::exp(log_weights_[x.j] - x.d2);
+  return finish(sum);
+}
 
 Pose QueryDensity::sample(Rng& rng) const {
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), rng.uniform());

@@ -1,8 +1,9 @@
 // The query density of Sec. 4.1: where link L_i can be placed on a new object, built by Alg. 1
 // from the link's contact model M_i and the object's features, and represented by K_Q weighted
-// pose kernels (Eq. 21). Evaluated in the hot loop of Eq. 23, so it has a fast path (a k-d tree
-// over position and orientation, with a cut-off) and a brute-force reference with the same
-// cut-off semantics.
+// pose kernels (Eq. 21). Evaluated in the hot loop of Eq. 23, so it has a fast path (a tree that
+// bounds position and orientation together, with a cut-off and an optional cap on the number of
+// kernels, Sec. 4.2 / 8.1's nearest-neighbour search) and a brute-force reference with the same
+// cut-off and cap semantics.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -57,12 +58,18 @@ class QueryDensity {
   double sigmaP() const { return sigma_p_; }
   double kappa() const { return kappa_; }
 
+  /// Largest neighbour cap logDensity accepts (its scratch lives on the stack).
+  static constexpr int kMaxNeighbours = 1000;
   /// log Q_i(s), Eq. 21 (normalised, or with peak-1 kernels: QueryDensityOptions::normalised),
-  /// over the kernels within the cut-off (k-d tree). Never -inf: a pose
-  /// farther than the cut-off from every kernel gets floorLog().
-  double logDensity(const Pose& s) const;
-  /// The same quantity by brute force over every kernel (the reference of the fast path).
-  double logDensityReference(const Pose& s) const;
+  /// over the kernels within the cut-off. Never -inf: a pose farther than the cut-off from every
+  /// kernel gets floorLog(). With max_neighbours = k > 0 only the k kernels nearest to s
+  /// (smallest kernel distance d2, ties to the lower index of the tree order) among those within
+  /// the cut-off are summed: the paper's suggestion (Sec. 4.2, 8.1) and the original code's k-d
+  /// radius search with at most k results. k in [0, kMaxNeighbours]; 0: no cap.
+  double logDensity(const Pose& s, int max_neighbours = 0) const;
+  /// The same quantity by brute force over every kernel (the reference of the fast path), with the
+  /// same cap rule.
+  double logDensityReference(const Pose& s, int max_neighbours = 0) const;
   /// The value of a kernel of average weight exactly at the cut-off: the finite floor.
   double floorLog() const { return floor_log_; }
   /// A pose drawn from Q_i (kernel by weight, then perturbed by the kernel).
@@ -76,16 +83,34 @@ class QueryDensity {
   double sigma_p_ = 0.005, kappa_ = 200.0, cutoff_ = 25.0;
   double log_norm_ = 0.0;  // log N_3 normaliser + log C_4 + kappa - log 2
   double floor_log_ = 0.0;
-  // The fast path's structure of arrays, sorted by grid cell (kernel j of the sorted order is
-  // order_[j] of poses_).
-  std::vector<double> px_, py_, pz_, qw_, qx_, qy_, qz_, lw_;
-  std::vector<std::uint32_t> cell_begin_;  // size cells + 1
-  Vec3 grid_origin_ = Vec3::Zero();
-  double inv_cell_ = 1.0, radius_ = 0.0;
-  int nx_ = 1, ny_ = 1, nz_ = 1;
-  void buildGrid();
-  template <bool kAll>
-  double evaluate(const Pose& s) const;
+  // The fast path's kernels in the tree's leaf order (each node's kernels are one contiguous run):
+  // per leaf, blocks of P = 2 a (p - origin_), Q = kappa q and c = a |p - origin_|^2 + kappa
+  // (leafDistances() in the .cpp); their log weights; order_[j], the kernels() index of tree
+  // position j.
+  std::vector<double> block_, lw_;
+  std::vector<std::uint32_t> order_;
+  Vec3 origin_ = Vec3::Zero();
+  /// A node of the kernel tree: the bounding box of its kernels' positions and a cone around a
+  /// unit quaternion c holding their orientations (every |c.q| >= cos rho), which together bound
+  /// the kernel distance of any of its kernels from below.
+  struct alignas(64) Node {  // one cache line; single precision, rounded outwards (buildTree)
+    float lo[3], hi[3];
+    float c[4];
+    float cos_rho, sin_rho;
+    std::uint32_t begin, end;
+    std::int32_t left = -1;  // children left and left + 1, or none (a leaf)
+  };
+  std::vector<Node> nodes_;  // nodes_[0] is the root
+  void buildTree();
+  // A lower bound of the kernel distance d2 over the kernels of node n.
+  double lowerBound(const Node& n, const double* s, double a) const;
+  double finish(double sum) const;
+  struct StackEntry {
+    std::int32_t node;
+    double bound;
+  };
+  void leafDistances(const Node& n, const double* r, double ax2, double* d2) const;
+  void pushChildren(const Node& n, const double* s, double a, double limit, StackEntry* stack, int& top) const;
 };
 
 /// Alg. 1: K_Q samples (v, r) ~ O, u ~ M_i(u | r), weight M_i(r), s = v o u. Deterministic for a
