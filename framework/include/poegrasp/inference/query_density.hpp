@@ -63,7 +63,7 @@ class QueryDensity {
   /// log Q_i(s), Eq. 21 (normalised, or with peak-1 kernels: QueryDensityOptions::normalised),
   /// over the kernels within the cut-off. Never -inf: a pose farther than the cut-off from every
   /// kernel gets floorLog(). With max_neighbours = k > 0 only the k kernels nearest to s
-  /// (smallest kernel distance d2, ties to the lower index of the tree order) among those within
+  /// (smallest kernel distance d2, ties to the lower kernels() index) among those within
   /// the cut-off are summed: the paper's suggestion (Sec. 4.2, 8.1) and the original code's k-d
   /// radius search with at most k results. k in [0, kMaxNeighbours]; 0: no cap.
   double logDensity(const Pose& s, int max_neighbours = 0) const;
@@ -90,9 +90,9 @@ class QueryDensity {
   std::vector<double> block_, lw_;
   std::vector<std::uint32_t> order_;
   Vec3 origin_ = Vec3::Zero();
-  /// A node of the kernel tree: the bounding box of its kernels' positions and a cone around a
-  /// unit quaternion c holding their orientations (every |c.q| >= cos rho), which together bound
-  /// the kernel distance of any of its kernels from below.
+  /// A node of the kernel tree: the bounding box of its kernels' positions and a cone of radius
+  /// rho around an axis c (a quaternion of norm >= 1) holding their orientations, which together
+  /// bound the kernel distance of any of its kernels from below.
   struct alignas(64) Node {  // one cache line; single precision, rounded outwards (buildTree)
     float lo[3], hi[3];
     float c[4];
