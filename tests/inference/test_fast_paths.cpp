@@ -175,8 +175,11 @@ TEST(ContactModelFast, MarginalAndConditionalMatchReference) {
     for (double scale : {1.0, 4.0}) {
       Rng a(100, static_cast<std::uint64_t>(i)), b(100, static_cast<std::uint64_t>(i));
       Pose ua, ub;
-      const bool fa = m.sampleConditional(r, a, ua, scale), fb = m.sampleConditionalReference(r, b, ub, scale);
+      double log_m = 0.0;
+      const bool fa = m.sampleConditional(r, a, ua, scale, &log_m), fb = m.sampleConditionalReference(r, b, ub, scale);
       ASSERT_EQ(fa, fb);
+      // The marginal returned from the same pass is M(r) at the scale's bandwidth (Alg. 1's weight).
+      if (fa && scale == 1.0) expectClose(log_m, ref, 1e-12);
       if (fa) {
         // Same kernel picked, same perturbation: identical sample.
         EXPECT_NEAR((ua.p - ub.p).norm(), 0.0, 1e-12);

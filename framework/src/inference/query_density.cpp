@@ -379,9 +379,10 @@ QueryDensity buildQueryDensity(const ContactModel& model, const FeatureCloud& ob
         const Pose v(sampleGaussian3(rng, f.p, o.object_sigma_p), sampleVmf(rng, f.q, o.object_kappa_q));
         const Eigen::Vector2d r(f.r[0] + o.object_sigma_r * rng.normal(), f.r[1] + o.object_sigma_r * rng.normal());
         Pose u;
-        if (!model.sampleConditional(r, rng, u, scale)) continue;  // u ~ M_i(u | r)
-        poses[j] = v * u;                                           // s = v o u
-        weights[j] = std::exp(model.logMarginal(r));                // w = M_i(r)
+        double log_m = 0.0;  // log M_i(r) at the widened bandwidth, from the same pass
+        if (!model.sampleConditional(r, rng, u, scale, &log_m)) continue;  // u ~ M_i(u | r)
+        poses[j] = v * u;                                                   // s = v o u
+        weights[j] = std::exp(scale == 1.0 ? log_m : model.logMarginal(r));  // w = M_i(r)
         done = weights[j] > 0;
       }
     }

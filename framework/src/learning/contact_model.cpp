@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/math/fast_exp.hpp"
 
 namespace poegrasp {
 
@@ -101,8 +102,12 @@ double ContactModel::logConditional(const Pose& u, const Eigen::Vector2d& r) con
   return logDensity(u, r) - logMarginal(r);
 }
 
-bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale) const {
+bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale,
+                                     double* log_marginal) const {
   // Eq. 7: the conditional is a mixture over kernels with weights w_j N_2(r | r_j) / M(r).
+  // Three passes: the largest term, the sum (which is also M(r), returned for Alg. 1's weight),
+  // and the cumulative search, which stops at the pick (half the kernels on average). The inline
+  // exp (arguments <= 0) replaces a libm call per kernel; this loop is most of Alg. 1's time.
   const std::size_t n = kernels_.size();
   if (n == 0) return false;
   const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale);
@@ -110,12 +115,13 @@ bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u
   for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));
   if (!std::isfinite(mx)) return false;
   double sum = 0.0;
-  for (std::size_t j = 0; j < n; ++j) sum += std::exp(t(j) - mx);
+  for (std::size_t j = 0; j < n; ++j) sum += expNonPositive(t(j) - mx);
+  if (log_marginal) *log_marginal = mx + std::log(sum);
   const double x = rng.uniform() * sum;
   double acc = 0.0;
   std::size_t pick = n - 1;
   for (std::size_t j = 0; j < n; ++j) {
-    acc += std::exp(t(j) - mx);
+    acc += expNonPositive(t(j) - mx);
     if (x < acc) {
       pick = j;
       break;

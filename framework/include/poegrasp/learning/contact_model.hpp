@@ -66,7 +66,11 @@ class ContactModel {
   /// then its pose perturbed by the kernel. Returns false if r matches no kernel (all weights 0).
   /// Same draws as sampleConditionalReference() (one uniform, then the kernel perturbation); the
   /// pick can differ only where the uniform falls within rounding (~1e-15) of a cumulative weight.
-  bool sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0) const;
+  /// With `log_marginal`, also returns log sum_j w_j N_2(r | r_j, scale sigma_r), computed in the
+  /// same pass: at scale 1 this is logMarginal(r) (within 1e-15 relative), which Alg. 1 needs as
+  /// the sample's weight, so the kernels are not scanned a second time.
+  bool sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0,
+                         double* log_marginal = nullptr) const;
   bool sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0) const;
 
  private:
