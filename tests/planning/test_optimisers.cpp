@@ -67,7 +67,7 @@ TEST(Optimisers, LocalRefinementsNeverLoseLikelihood) {
 }
 
 TEST(Optimisers, EveryChainRunsFromItsConfig) {
-  for (const std::string name : {"nlopt", "ceres", "sa_nlopt", "sa_ceres"}) {
+  for (const std::string name : {"nlopt", "ceres", "sa_nlopt", "sa_ceres", "sa_nlopt_fast"}) {
     const ComponentGraph g = scene().graph(name);
     const auto planner = g.instantiateAs<Planner>("planner");
     const PlanResult r = planner->plan(scene().model, scene().features, 7);
