@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <atomic>
 #include <functional>
-#include <mutex>
-#include <thread>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/parallel.hpp"
 
 namespace poegrasp {
 
@@ -34,35 +32,10 @@ Objective::Objective(const PlanningScene& scene, std::vector<std::shared_ptr<con
 }
 
 void Objective::parallelFor(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) const {
+  // Candidates are cheap: one thread per 64 of them at most, in blocks of >= 32 (about 8 per
+  // thread) so the claims cost nothing next to the work.
   const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), std::max<std::size_t>(1, n / 64));
-  if (threads <= 1) {
-    f(0, n);
-    return;
-  }
-  // Fixed blocks, claimed in order by the workers: the partition of the work is deterministic;
-  // each candidate's result depends only on that candidate, so the output is identical.
-  const std::size_t block = std::max<std::size_t>(32, n / (threads * 8));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t b = next.fetch_add(block);
-      if (b >= n) return;
-      try {
-        f(b, std::min(n, b + block));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  parallelBlocks(threads, n, std::max<std::size_t>(32, n / (std::max<std::size_t>(1, threads) * 8)), f);
 }
 
 bool Objective::collidesWithTable(const Pose* link_poses) const {

@@ -1,14 +1,11 @@
 #include "poegrasp/inference/planner.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/parallel.hpp"
 #include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/log.hpp"
 #include "poegrasp/inference/approach.hpp"
@@ -49,36 +46,17 @@ PlanningScene Planner::buildScene(std::shared_ptr<const ModelFile> model, const 
     scene.densities[g].resize(model->types[g].contacts.size());
     for (std::size_t i = 0; i < model->types[g].contacts.size(); ++i) jobs.emplace_back(g, i);
   }
-  // Objective::parallelFor hands out blocks of >= 32 items and uses one thread below 64 items,
-  // which suits candidates but left the ~50 densities of a plan (each ~70 ms) on one thread. Here
-  // each worker claims one density at a time; jobs are handed out in order and each writes only
-  // its own slot, so the scene is identical for any thread count (test_fast_paths).
-  const std::size_t threads =
-      std::min<std::size_t>(static_cast<std::size_t>(std::max(1, options_.objective.threads)), jobs.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (;;) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= jobs.size()) return;
-      const auto [g, i] = jobs[k];
-      try {
-        scene.densities[g][i] = buildQueryDensity(model->types[g].contacts[i], features, options_.query,
-                                                  seed ^ (0x9E3779B97F4A7C15ULL * (g * 1000 + i + 1)));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = jobs.size();  // the others stop at their next claim
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  // One density per claim (each takes ~70 ms; Objective::parallelFor's blocks of >= 32 would keep
+  // the ~50 of a plan on one thread). Each job writes only its own slot, so the scene is
+  // identical for any thread count (test_fast_paths).
+  parallelBlocks(static_cast<std::size_t>(std::max(1, options_.objective.threads)), jobs.size(), 1,
+                 [&](std::size_t b, std::size_t e) {
+                   for (std::size_t k = b; k < e; ++k) {
+                     const auto [g, i] = jobs[k];
+                     scene.densities[g][i] = buildQueryDensity(model->types[g].contacts[i], features, options_.query,
+                                                               seed ^ (0x9E3779B97F4A7C15ULL * (g * 1000 + i + 1)));
+                   }
+                 });
   return scene;
 }
 

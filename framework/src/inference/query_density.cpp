@@ -90,10 +90,10 @@ void QueryDensity::buildTree() {
   root.begin = 0;
   root.end = static_cast<std::uint32_t>(n);
   nodes_.push_back(root);
-  std::vector<std::size_t> todo{0};
-  while (!todo.empty()) {
-    const std::size_t id = todo.back();
-    todo.pop_back();
+  std::vector<std::size_t> pending{0};
+  while (!pending.empty()) {
+    const std::size_t id = pending.back();
+    pending.pop_back();
     Node nd = nodes_[id];
     const std::uint32_t b = nd.begin, e = nd.end;
     Eigen::AlignedBox3d box;
@@ -171,8 +171,8 @@ void QueryDensity::buildTree() {
       nd.left = static_cast<std::int32_t>(nodes_.size());
       nodes_.push_back(l);
       nodes_.push_back(r);
-      todo.push_back(static_cast<std::size_t>(nd.left) + 1);
-      todo.push_back(static_cast<std::size_t>(nd.left));
+      pending.push_back(static_cast<std::size_t>(nd.left) + 1);
+      pending.push_back(static_cast<std::size_t>(nd.left));
     }
     nodes_[id] = nd;
   }
