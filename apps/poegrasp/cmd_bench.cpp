@@ -154,11 +154,15 @@ void setupBench(CLI::App& root) {
       return;
     }
     std::vector<double> tq, to, tt, eps;
-    std::size_t evals = 0;
+    std::size_t evals = 0, collision_evals = 0;
     for (int run = 0; run < a->runs; ++run) {
       const PlanResult res = planner.plan(model, features, a->seed);
       evals = 0;
-      for (const auto& s : res.stages) evals += s.evaluations;
+      collision_evals = 0;
+      for (const auto& s : res.stages) {
+        evals += s.evaluations;
+        collision_evals += s.collision_evaluations;
+      }
       tq.push_back(res.seconds_query);
       to.push_back(res.seconds_optimisation);
       tt.push_back(res.seconds_query + res.seconds_optimisation);
@@ -176,6 +180,7 @@ void setupBench(CLI::App& root) {
     out["seconds_total"] = median(tt);
     out["seconds_total_all_runs"] = tt;
     out["evaluations"] = evals;
+    out["collision_evaluations"] = collision_evals;
     out["evaluations_per_second"] = median(eps);
     out["peak_memory_mib"] = peakMiB();
     const PlanningScene scene = planner.buildScene(model, features, a->seed);
@@ -189,7 +194,9 @@ void setupBench(CLI::App& root) {
                 a->threads, a->runs);
     std::printf("query densities   %8.3f s\noptimisation      %8.3f s\ntotal             %8.3f s\n", median(tq), median(to),
                 median(tt));
-    std::printf("evaluations       %zu (%.0f per second)\npeak memory       %.0f MiB\n", evals, median(eps), peakMiB());
+    std::printf("evaluations       %zu (%.0f per second); collision expert at selection steps: %zu\n", evals, median(eps),
+                collision_evals);
+    std::printf("peak memory       %.0f MiB\n", peakMiB());
     std::printf("reference check   %zu candidates: fast %.2f us, reference %.2f us per evaluation (x%.1f), max rel diff %.3g, same top-10: %s\n",
                 ref["candidates"].get<std::size_t>(), ref["fast_us_per_eval"].get<double>(),
                 ref["reference_us_per_eval"].get<double>(), ref["speed_ratio"].get<double>(),

@@ -45,10 +45,10 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
   for (int k = 1; k <= o.steps; ++k) {
     interrupt::throwIfRequested();  // Ctrl-C: stop between steps (nothing is written half-way)
     if (std::find(o.selection_steps.begin(), o.selection_steps.end(), k) != o.selection_steps.end()) {
-      objective.evaluateSelection(grasps);
-      rankByNormalised(grasps);
+      // The terms of Eq. 23 are current (every grasp was evaluated when it was accepted), so
+      // only the collision expert runs, and only where it can change what is kept.
       const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(o.keep_fraction * grasps.size())));
-      if (keep < grasps.size()) grasps.resize(keep);
+      report.collision_evaluations += objective.selectTop(grasps, keep);
       // Keep candidates of one type contiguous (experts evaluate per-type batches), in a
       // deterministic order.
       std::stable_sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
@@ -88,8 +88,7 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
     }
     if (k % 50 == 0 || k == o.steps) log::progress("simulated annealing", static_cast<std::size_t>(k), static_cast<std::size_t>(o.steps));
   }
-  objective.evaluateSelection(grasps);
-  rankByNormalised(grasps);
+  report.collision_evaluations += objective.selectTop(grasps, grasps.size());
   report.candidates_out = grasps.size();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;

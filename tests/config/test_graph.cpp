@@ -216,6 +216,6 @@ TEST(ComponentGraph, EmptyComponentsAndAbiMismatchedClass) {
     load("poegrasp_config: 1\ncomponents:\n  x: {class: test_bad_abi}\n");
     FAIL();
   } catch (const PluginError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("ABI mismatch: plugin built with API 2"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("ABI mismatch: plugin built with API 999"));
   }
 }

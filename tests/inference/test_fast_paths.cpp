@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "experts/collision/collision_expert.hpp"
 #include "experts/configuration/configuration_expert.hpp"
@@ -173,17 +174,22 @@ TEST(ContactModelFast, MarginalAndConditionalMatchReference) {
     const double ref = m.logMarginalReference(r);
     expectClose(m.logMarginal(r), ref, 1e-12);
     for (double scale : {1.0, 4.0}) {
-      Rng a(100, static_cast<std::uint64_t>(i)), b(100, static_cast<std::uint64_t>(i));
-      Pose ua, ub;
-      double log_m = 0.0;
-      const bool fa = m.sampleConditional(r, a, ua, scale, &log_m), fb = m.sampleConditionalReference(r, b, ub, scale);
-      ASSERT_EQ(fa, fb);
-      // The marginal returned from the same pass is M(r) at the scale's bandwidth (Alg. 1's weight).
-      if (fa && scale == 1.0) expectClose(log_m, ref, 1e-12);
-      if (fa) {
-        // Same kernel picked, same perturbation: identical sample.
-        EXPECT_NEAR((ua.p - ub.p).norm(), 0.0, 1e-12);
-        EXPECT_NEAR(quatAngle(ua.q, ub.q), 0.0, 1e-6);
+      // Without and with the scratch buffer (one exp per kernel, terms shifted by a bound).
+      for (bool with_scratch : {false, true}) {
+        Rng a(100, static_cast<std::uint64_t>(i)), b(100, static_cast<std::uint64_t>(i));
+        Pose ua, ub;
+        double log_m = 0.0;
+        std::vector<double> scratch;
+        const bool fa = m.sampleConditional(r, a, ua, scale, &log_m, with_scratch ? &scratch : nullptr),
+                   fb = m.sampleConditionalReference(r, b, ub, scale);
+        ASSERT_EQ(fa, fb);
+        // The marginal returned from the same pass is M(r) at the scale's bandwidth (Alg. 1's weight).
+        if (fa && scale == 1.0) expectClose(log_m, ref, 1e-12);
+        if (fa) {
+          // Same kernel picked, same perturbation: identical sample.
+          EXPECT_NEAR((ua.p - ub.p).norm(), 0.0, 1e-12);
+          EXPECT_NEAR(quatAngle(ua.q, ub.q), 0.0, 1e-6);
+        }
       }
     }
   }
@@ -305,6 +311,62 @@ TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {
     EXPECT_EQ((a[i].wrist.p - b[i].wrist.p).norm(), 0.0);
     EXPECT_EQ((a[i].joints - b[i].joints).norm(), 0.0);
   }
+}
+
+// A selection step computes the collision expert only where it can change what is kept
+// (Objective::selectTop): the kept grasps, their order and every value equal those of the full
+// evaluation, sort and truncation, at several keep fractions.
+TEST(ObjectiveFast, SelectTopEqualsFullSelection) {
+  const Fixture& f = fixture();
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  ObjectiveOptions oo = f.options.objective;
+  oo.threads = 2;
+  const Objective objective(scene, f.experts, oo);
+  std::vector<Grasp> seeds = planner.seedGrasps(scene, 4000, 4);
+  objective.evaluateLikelihood(seeds);  // the state selectTop expects: Eq. 23 current
+  for (const std::size_t keep : {std::size_t{1}, std::size_t{40}, std::size_t{400}, std::size_t{2000}, seeds.size()}) {
+    std::vector<Grasp> full = seeds, fast = seeds;
+    objective.evaluateSelection(full);
+    std::stable_sort(full.begin(), full.end(), [](const Grasp& a, const Grasp& b) {
+      if (a.log_normalised != b.log_normalised) return a.log_normalised > b.log_normalised;
+      return a.id < b.id;
+    });
+    full.resize(keep);
+    const std::size_t evaluated = objective.selectTop(fast, keep);
+    std::printf("keep %zu of %zu: collision expert evaluated on %zu\n", keep, seeds.size(), evaluated);
+    ASSERT_EQ(fast.size(), keep);
+    for (std::size_t i = 0; i < keep; ++i) {
+      ASSERT_EQ(fast[i].id, full[i].id) << "keep " << keep << ", rank " << i;
+      EXPECT_EQ(fast[i].log_normalised, full[i].log_normalised);
+      EXPECT_EQ(fast[i].log_collision, full[i].log_collision);
+      EXPECT_EQ(fast[i].log_likelihood, full[i].log_likelihood);
+    }
+    if (keep == seeds.size()) EXPECT_EQ(evaluated, seeds.size());
+    if (keep <= 400) EXPECT_LT(evaluated, seeds.size()) << "keep " << keep << ": nothing was skipped";
+  }
+}
+
+namespace {
+// A collision expert that breaks the contract (log W > 0).
+struct PositiveCollision final : Expert {
+  struct Prepared final : PreparedExpert {
+    void evaluate(const ExpertBatch& b, double* out) const override { std::fill(out, out + b.size, 1.0); }
+  };
+  ExpertTerm term() const override { return ExpertTerm::Collision; }
+  std::shared_ptr<const PreparedExpert> prepare(const PlanningScene&) const override { return std::make_shared<Prepared>(); }
+};
+}  // namespace
+
+TEST(ObjectiveFast, SelectTopRefusesAPositiveCollisionTerm) {
+  const Fixture& f = fixture();
+  const std::vector<std::shared_ptr<const Expert>> ex{f.experts[0], f.experts[1], std::make_shared<PositiveCollision>()};
+  const Planner planner(f.hand, ex, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  const Objective objective(scene, ex, f.options.objective);
+  std::vector<Grasp> g = planner.seedGrasps(scene, 100, 4);
+  objective.evaluateLikelihood(g);
+  EXPECT_THROW(objective.selectTop(g, 10), InternalError);
 }
 
 // The densities of a plan are built one per worker (Planner::buildScene): each has its own seed,

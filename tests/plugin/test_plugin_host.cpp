@@ -113,12 +113,12 @@ TEST(PluginHost, AbiMismatchIsRefusedNamingBothStamps) {
   const std::string msg = messageOf<PluginError>([&] { host.schema("test_bad_abi"); });
   const std::string h = plugin::describe(plugin::hostAbiStamp());
   PoegraspAbiStamp p = plugin::hostAbiStamp();
-  p.api_version = 2;
+  p.api_version = 999;
   EXPECT_THAT(msg, HasSubstr("plugin 'testplug_bad_abi'"));
   EXPECT_THAT(msg, HasSubstr("libpoegrasp_testplug_bad_abi.so: ABI mismatch"));
   EXPECT_THAT(msg, HasSubstr("plugin built with " + plugin::describe(p)));
   EXPECT_THAT(msg, HasSubstr("host has " + h));
-  EXPECT_THAT(h, HasSubstr("API 1, "));
+  EXPECT_THAT(h, HasSubstr("API " + std::to_string(POEGRASP_PLUGIN_API_VERSION) + ", "));
   EXPECT_THAT(h, HasSubstr("Eigen 3."));
   // Refused every time, not only the first.
   EXPECT_THROW(host.info("test_bad_abi"), PluginError);

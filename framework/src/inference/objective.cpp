@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <string>
+#include <utility>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/parallel.hpp"
@@ -49,24 +52,33 @@ bool Objective::collidesWithTable(const Pose* link_poses) const {
   return false;
 }
 
-double Objective::normalised(const Grasp& g) const {
+double Objective::normalised(const Grasp& g) const { return normalisedWith(g, g.log_collision); }
+
+double Objective::normalisedWith(const Grasp& g, double collision) const {
   const int n = static_cast<int>(scene_.densities[static_cast<std::size_t>(g.type)].size());
   const int nmax = scene_.maxDensities();
   if (n == 0) return -std::numeric_limits<double>::infinity();
   if (options_.normalisation == ObjectiveOptions::Normalisation::Paper) {
     // Eq. 26: ||L^g|| = L_W L_C (L_Q)^(N_max / N_g).
-    return g.log_collision + g.log_configuration + (static_cast<double>(nmax) / n) * g.log_contact;
+    return collision + g.log_configuration + (static_cast<double>(nmax) / n) * g.log_contact;
   }
   // The original: L_W L_C L_Q plus (N_max - n) p log(mean active contact likelihood).
-  return g.log_collision + g.log_configuration + g.log_contact + (nmax - n) * options_.additive_p * (g.log_contact / n);
+  return collision + g.log_configuration + g.log_contact + (nmax - n) * options_.additive_p * (g.log_contact / n);
 }
 
-void Objective::evaluate(std::vector<Grasp>& grasps, bool selection, bool reference) const {
+void Objective::evaluate(std::vector<Grasp>& grasps, Mode mode) const { evaluateRange(grasps, 0, grasps.size(), mode); }
+
+void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std::size_t last, Mode mode) const {
+  const bool selection = mode != Mode::Likelihood;
+  const bool reference = mode == Mode::SelectionReference;
+  const bool collision_only = mode == Mode::CollisionOnly;
   const Hand& hand = *scene_.hand;
   const std::size_t links = static_cast<std::size_t>(hand.description().numLinks());
   // Group by type: experts evaluate batches of one type. Candidates of one type are contiguous
   // in practice, so runs are found in one pass.
-  parallelFor(grasps.size(), [&](std::size_t begin, std::size_t end) {
+  parallelFor(last - first, [&](std::size_t begin, std::size_t end) {
+    begin += first;
+    end += first;
     // Scratch per block (a block is >= 32 candidates): no allocation per candidate, and no
     // thread-local state outliving the plugins.
     std::vector<Pose> poses, one;
@@ -87,12 +99,14 @@ void Objective::evaluate(std::vector<Grasp>& grasps, bool selection, bool refere
       ExpertBatch batch{grasps[i].type, &grasps[i], n, poses.data()};
       if (values.size() < n) values.resize(n);
       for (std::size_t k = 0; k < n; ++k) {
-        grasps[i + k].log_contact = 0.0;
-        grasps[i + k].log_configuration = 0.0;
+        if (!collision_only) {
+          grasps[i + k].log_contact = 0.0;
+          grasps[i + k].log_configuration = 0.0;
+        }
         if (selection) grasps[i + k].log_collision = 0.0;
       }
       for (std::size_t e = 0; e < prepared_.size(); ++e) {
-        if (terms_[e] == ExpertTerm::Collision && !selection) continue;
+        if (terms_[e] == ExpertTerm::Collision ? !selection : collision_only) continue;
         if (reference)
           prepared_[e]->evaluateReference(batch, values.data());
         else
@@ -108,8 +122,10 @@ void Objective::evaluate(std::vector<Grasp>& grasps, bool selection, bool refere
       }
       for (std::size_t k = 0; k < n; ++k) {
         Grasp& g = grasps[i + k];
-        g.log_likelihood = g.log_contact + g.log_configuration;  // Eq. 23
-        g.table_collision = collidesWithTable(poses.data() + k * links);
+        if (!collision_only) {
+          g.log_likelihood = g.log_contact + g.log_configuration;  // Eq. 23
+          g.table_collision = collidesWithTable(poses.data() + k * links);
+        }
         if (selection) g.log_normalised = normalised(g);
       }
       i = j;
@@ -117,8 +133,70 @@ void Objective::evaluate(std::vector<Grasp>& grasps, bool selection, bool refere
   });
 }
 
-void Objective::evaluateLikelihood(std::vector<Grasp>& grasps) const { evaluate(grasps, false, false); }
-void Objective::evaluateSelection(std::vector<Grasp>& grasps) const { evaluate(grasps, true, false); }
-void Objective::evaluateSelectionReference(std::vector<Grasp>& grasps) const { evaluate(grasps, true, true); }
+void Objective::evaluateLikelihood(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Likelihood); }
+void Objective::evaluateSelection(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Selection); }
+void Objective::evaluateSelectionReference(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::SelectionReference); }
+
+std::size_t Objective::selectTop(std::vector<Grasp>& grasps, std::size_t keep) const {
+  const std::size_t n = grasps.size();
+  keep = std::min(keep, n);
+  const double ninf = -std::numeric_limits<double>::infinity();
+  // Upper bounds: the normalised value with W = 1 (log W = 0). NaN sorts as -inf.
+  std::vector<std::pair<double, std::size_t>> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = normalisedWith(grasps[i], 0.0);
+    order[i] = {std::isnan(u) ? ninf : u, i};
+  }
+  std::sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first > b.first;
+    return grasps[a.second].id < grasps[b.second].id;
+  });
+  {
+    std::vector<Grasp> sorted;
+    sorted.reserve(n);
+    for (const auto& o : order) sorted.push_back(std::move(grasps[o.second]));
+    grasps = std::move(sorted);
+  }
+  // Blocks of a size fixed by the counts alone (never by timing or threads), so the grasps
+  // evaluated, and hence the result, do not depend on the thread count. Within a block the
+  // grasps are grouped by type: experts take one-type batches.
+  const std::size_t block = std::max<std::size_t>(512, keep / 8);
+  // The keep best exact values so far (a min-heap); `threshold` is the keep-th best once full.
+  std::vector<double> best;
+  best.reserve(keep + 1);
+  double threshold = ninf;
+  std::size_t done = 0;
+  while (done < n) {
+    if (keep > 0 && best.size() == keep && order[done].first < threshold) break;  // sorted: none after can enter
+    const std::size_t end = std::min(n, done + block);
+    std::stable_sort(grasps.begin() + static_cast<std::ptrdiff_t>(done), grasps.begin() + static_cast<std::ptrdiff_t>(end),
+                     [](const Grasp& a, const Grasp& b) { return a.type < b.type; });
+    evaluateRange(grasps, done, end, Mode::CollisionOnly);
+    for (std::size_t i = done; i < end; ++i) {
+      if (grasps[i].log_collision > 0.0)
+        throw InternalError("objective: a collision expert returned log W = " + std::to_string(grasps[i].log_collision) +
+                            " > 0 (W is a penalty, at most 1)");
+      if (keep == 0) continue;
+      const double v = std::isnan(grasps[i].log_normalised) ? ninf : grasps[i].log_normalised;
+      if (best.size() < keep) {
+        best.push_back(v);
+        std::push_heap(best.begin(), best.end(), std::greater<double>());
+      } else if (v > best.front()) {
+        std::pop_heap(best.begin(), best.end(), std::greater<double>());
+        best.back() = v;
+        std::push_heap(best.begin(), best.end(), std::greater<double>());
+      }
+    }
+    if (best.size() == keep && keep > 0) threshold = best.front();
+    done = end;
+  }
+  for (std::size_t i = done; i < n; ++i) grasps[i].log_normalised = ninf;  // never kept: below the threshold
+  std::stable_sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
+    if (a.log_normalised != b.log_normalised) return a.log_normalised > b.log_normalised;
+    return a.id < b.id;
+  });
+  grasps.resize(keep);
+  return done;
+}
 
 }  // namespace poegrasp

@@ -368,6 +368,7 @@ QueryDensity buildQueryDensity(const ContactModel& model, const FeatureCloud& ob
   std::vector<Pose> poses(static_cast<std::size_t>(o.num_kernels));
   std::vector<double> weights(poses.size(), 0.0);
   const std::size_t n = object.size();
+  std::vector<double> scratch;  // the conditional's terms, reused by every sample
   for (std::size_t j = 0; j < poses.size(); ++j) {
     Rng rng(seed, j);
     bool done = false;
@@ -380,7 +381,7 @@ QueryDensity buildQueryDensity(const ContactModel& model, const FeatureCloud& ob
         const Eigen::Vector2d r(f.r[0] + o.object_sigma_r * rng.normal(), f.r[1] + o.object_sigma_r * rng.normal());
         Pose u;
         double log_m = 0.0;  // log M_i(r) at the widened bandwidth, from the same pass
-        if (!model.sampleConditional(r, rng, u, scale, &log_m)) continue;  // u ~ M_i(u | r)
+        if (!model.sampleConditional(r, rng, u, scale, &log_m, &scratch)) continue;  // u ~ M_i(u | r)
         poses[j] = v * u;                                                   // s = v o u
         weights[j] = std::exp(scale == 1.0 ? log_m : model.logMarginal(r));  // w = M_i(r)
         done = weights[j] > 0;

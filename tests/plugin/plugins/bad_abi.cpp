@@ -1,5 +1,5 @@
-// Test plugin "testplug_bad_abi": built with POEGRASP_ABI_STAMP_TEST_API_VERSION=2, so its stamp
-// claims API 2 and the host must refuse it before calling anything in it.
+// Test plugin "testplug_bad_abi": built with POEGRASP_ABI_STAMP_TEST_API_VERSION=999, so its stamp
+// claims API 999 and the host must refuse it before calling anything in it.
 #include <cstdlib>
 
 #include "poegrasp/plugin/export.hpp"

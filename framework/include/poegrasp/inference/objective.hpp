@@ -37,6 +37,16 @@ class Objective {
   /// Same as evaluateSelection but with every expert's brute-force reference.
   void evaluateSelectionReference(std::vector<Grasp>& grasps) const;
 
+  /// A selection step of Alg. 2 (Eq. 24-26): keeps the `keep` best grasps by log_normalised
+  /// (ties to the lower id), ranked. The grasps' Eq. 23 terms must be current (from
+  /// evaluateLikelihood or evaluateSelection of these very poses); only the collision term is
+  /// computed, and only where it can matter: log W <= 0, so a grasp whose normalised value
+  /// without W is below the keep-th best value found so far cannot be kept. The result is
+  /// identical to evaluateSelection, sort and truncation (test_fast_paths); the skipped grasps
+  /// are dropped. Returns how many grasps had their collision term computed. Throws
+  /// InternalError if a collision expert returns a positive log value (the bound's premise).
+  std::size_t selectTop(std::vector<Grasp>& grasps, std::size_t keep) const;
+
   /// log ||L^g|| from the terms already in g (Eq. 26 or the additive option).
   double normalised(const Grasp& g) const;
   /// True if any link vertex is below the table (link_poses: numLinks poses of one candidate).
@@ -47,7 +57,11 @@ class Objective {
   void parallelFor(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) const;
 
  private:
-  void evaluate(std::vector<Grasp>& grasps, bool selection, bool reference) const;
+  enum class Mode { Likelihood, Selection, SelectionReference, CollisionOnly };
+  void evaluate(std::vector<Grasp>& grasps, Mode mode) const;
+  void evaluateRange(std::vector<Grasp>& grasps, std::size_t begin, std::size_t end, Mode mode) const;
+  /// log ||L^g|| of g with log_collision taken as `collision`.
+  double normalisedWith(const Grasp& g, double collision) const;
   const PlanningScene& scene_;
   std::vector<std::shared_ptr<const PreparedExpert>> prepared_;
   std::vector<ExpertTerm> terms_;

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <limits>
 #include <vector>
 
 #include "poegrasp/cloud/point_cloud.hpp"
@@ -69,14 +70,19 @@ class ContactModel {
   /// With `log_marginal`, also returns log sum_j w_j N_2(r | r_j, scale sigma_r), computed in the
   /// same pass: at scale 1 this is logMarginal(r) (within 1e-15 relative), which Alg. 1 needs as
   /// the sample's weight, so the kernels are not scanned a second time.
+  /// With `scratch` (a buffer the caller keeps between calls, resized here), each exp is computed
+  /// once: the terms are taken relative to an upper bound of them instead of their maximum, kept,
+  /// and the pick scans the kept values (the exact maximum is used only when every term is
+  /// below the bound by more than ~640, where the shifted terms would underflow).
   bool sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0,
-                         double* log_marginal = nullptr) const;
+                         double* log_marginal = nullptr, std::vector<double>* scratch = nullptr) const;
   bool sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0) const;
 
  private:
   void prepare();  // builds the flat arrays of the fast paths
   // Fast-path layout: curvatures and log weights as separate arrays (vectorisable loops).
   std::vector<double> r0_, r1_, log_w_;
+  double max_log_w_ = -std::numeric_limits<double>::infinity();  // bounds every term with c (Terms)
   int link_ = -1;
   std::string link_name_;
   std::vector<ContactKernel> kernels_;  // weights normalised to sum 1

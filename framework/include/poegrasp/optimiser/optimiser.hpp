@@ -16,6 +16,7 @@ struct OptimiserReport {
   std::string name;
   double seconds = 0.0;
   std::size_t evaluations = 0;  ///< evaluations of Eq. 23 (one per candidate per call)
+  std::size_t collision_evaluations = 0;  ///< collision expert evaluations (selection steps)
   std::size_t candidates_in = 0, candidates_out = 0;
 };
 
