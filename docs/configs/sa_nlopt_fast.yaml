@@ -1,7 +1,8 @@
-# Time to quality (issue 7, docs/performance.md): 15,000 seed grasps (Table 1: 50,000), 20
-# annealing steps with selection steps 1 and 10 (keep 10 %), then BOBYQA (200 evaluations) on the
+# Time to quality (issue 7, docs/performance.md): 15,000 seed grasps (Table 1: 50,000), 30
+# annealing steps with selection steps 1 and 15 (keep 10 %), then BOBYQA (300 evaluations) on the
 # 150 survivors. On the one-view mug scene (seeds 1-3) it reaches the median top-10 Eq. 26 value
-# of the one-view annealing preset in about a fifth of its optimisation time.
+# of the one-view annealing preset in 19-23 % of its optimisation time (session 4; the 20-step,
+# BOBYQA-200 chain of session 3 fell just short once the annealer's selection steps got cheaper).
 poegrasp_config: 1
 components:
   hand:
@@ -16,10 +17,10 @@ components:
     class: collision_expert
   annealing:
     class: simulated_annealing
-    params: {steps: 20, selection_steps: [1, 10], keep_fraction: 0.1}
+    params: {steps: 30, selection_steps: [1, 15], keep_fraction: 0.1}
   refine:
     class: nlopt_refinement
-    params: {algorithm: bobyqa, max_evaluations: 200}
+    params: {algorithm: bobyqa, max_evaluations: 300}
   planner:
     class: grasp_planner
     params:

@@ -35,10 +35,14 @@ Objective::Objective(const PlanningScene& scene, std::vector<std::shared_ptr<con
 }
 
 void Objective::parallelFor(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) const {
-  // Candidates are cheap: one thread per 64 of them at most, in blocks of >= 32 (about 8 per
-  // thread) so the claims cost nothing next to the work.
-  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), std::max<std::size_t>(1, n / 64));
-  parallelBlocks(threads, n, std::max<std::size_t>(32, n / (std::max<std::size_t>(1, threads) * 8)), f);
+  // About 32 blocks per thread, of at least 4 candidates: an evaluation of Eq. 23 costs tens of
+  // microseconds (a local refinement, thousands), so a claim (one atomic add) costs nothing next
+  // to a block, and small blocks keep the threads finishing together: with 8 blocks per thread
+  // the last block of mixed-cost candidates (5 to 16 contact links) left one core idle for half
+  // a block at every annealing step (2 threads gave 1.73x; see docs/performance.md).
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options_.threads), std::max<std::size_t>(1, n / 8));
+  const std::size_t per = std::max<std::size_t>(1, threads) * 32;
+  parallelBlocks(threads, n, std::max<std::size_t>(4, (n + per - 1) / per), f);
 }
 
 bool Objective::collidesWithTable(const Pose* link_poses) const {
