@@ -17,6 +17,7 @@ void CollisionExpertOptions::validate() const {
     throw InputError("collision expert 'approach_points', 'approach_weights', 'approach_inflation': need the same length (got " +
                      std::to_string(approach_points.size()) + ", " + std::to_string(approach_weights.size()) + ", " +
                      std::to_string(approach_inflation.size()) + ")");
+  if (!(pregrasp_limit >= 0 && pregrasp_limit <= 0.05)) throw InputError("collision expert 'pregrasp_limit': must be in [0, 0.05] m (0: off)");
   for (std::size_t i = 0; i < approach_points.size(); ++i) {
     if (!(approach_points[i] > 0 && approach_points[i] <= 1))
       throw InputError("collision expert 'approach_points': each must be in (0, 1] (0 is the grasp itself, always checked)");
@@ -279,6 +280,7 @@ class PreparedCollision : public PreparedExpert {
     for (const auto& type : scene.model->types) {
       std::vector<PathOffset> offsets;
       for (double f : o.approach_points) offsets.push_back(pathOffset(type, f));
+      pregrasp_offsets_.push_back(pathOffset(type, 1.0));
       path_offsets_.push_back(std::move(offsets));
     }
   }
@@ -359,6 +361,12 @@ class PreparedCollision : public PreparedExpert {
         const double d = depth(path_poses.data(), vertices_, o_.approach_inflation[c], reference, true);
         if (d > 0) log_w -= o_.approach_weights[c] * std::expm1(o_.rate * d);
       }
+      if (o_.pregrasp_limit > 0) {
+        const Waypoint w = applyPathOffset(hand, b.grasps[k], pregrasp_offsets_[static_cast<std::size_t>(b.type)]);
+        hand.forwardKinematics(w.wrist, w.joints, path_poses);
+        if (depth(path_poses.data(), points_, 0.0, reference, true) > o_.pregrasp_limit)
+          log_w -= CollisionExpertOptions::kUnreachablePenalty;
+      }
       out[k] = log_w;
     }
   }
@@ -369,6 +377,7 @@ class PreparedCollision : public PreparedExpert {
   std::unique_ptr<NearestGrid> grid_;
   std::vector<std::vector<Vec3>> points_, vertices_;
   std::vector<std::vector<PathOffset>> path_offsets_;  // [type][approach point]
+  std::vector<PathOffset> pregrasp_offsets_;            // [type]: the approach's start
   std::unique_ptr<PointGrid> point_grid_;              // with points_in_links
   std::vector<std::vector<PieceBound>> pieces_;        // [link]
   std::size_t links_ = 0;

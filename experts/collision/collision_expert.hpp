@@ -27,6 +27,15 @@ struct CollisionExpertOptions {
   /// or a corner of the object pressed into a link's face between its test points, which in
   /// physics pushes the object away during the approach (docs/results.md).
   bool points_in_links = false;
+  /// Reachability of the pre-grasp (m; 0 = off): a grasp whose pre-grasp (the start of its
+  /// transferred approach) puts a link deeper than this into the cloud or the table cannot be
+  /// reached, and log W loses kUnreachablePenalty, which ranks it below every reachable grasp
+  /// while the value stays finite. The paper prunes unreachable grasps after optimisation and
+  /// plans a collision-free approach to the pre-grasp (Sec. 4.2), impossible from a pre-grasp
+  /// inside the object; the simulator calls such a start infeasible beyond 5 mm (evaluation.md).
+  /// Checked with every link test point (vertices, edge midpoints, face centroids), no inflation.
+  double pregrasp_limit = 0.0;
+  static constexpr double kUnreachablePenalty = 1000.0;
   void validate() const;
 };
 

@@ -15,6 +15,8 @@ poegrasp::ParamSchema schema() {
   s.addDoubleList("approach_inflation", d.approach_inflation).withUnit("m").withDoc("link inflation at each approach check");
   s.addBool("points_in_links", d.points_in_links)
       .withDoc("also count cloud points inside a link, as deep as their distance to its nearest face");
+  s.addDouble("pregrasp_limit", d.pregrasp_limit).range(0, 0.05).withUnit("m")
+      .withDoc("a pre-grasp deeper than this in the cloud or the table is unreachable: log W -= 1000 (0: off)");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
@@ -26,6 +28,7 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.approach_weights = p.getDoubleList("approach_weights");
   o.approach_inflation = p.getDoubleList("approach_inflation");
   o.points_in_links = p.getBool("points_in_links");
+  o.pregrasp_limit = p.getDouble("pregrasp_limit");
   return std::make_shared<poegrasp::experts::CollisionExpert>(o);
 }
 }  // namespace

@@ -536,6 +536,56 @@ TEST(CollisionFast, ApproachChecksOnlyAddPenaltiesAndCatchSome) {
   EXPECT_GT(caught, 0) << "no seed with a clear grasp pose but a colliding approach";
 }
 
+// The pre-grasp reachability limit only ever subtracts the fixed penalty, the same for the fast
+// path and the reference, from more grasps the lower the limit.
+TEST(CollisionFast, PregraspLimitSubtractsTheUnreachablePenalty) {
+  const Fixture& f = fixture();
+  const PlanningScene scene = collisionScene(f);
+  experts::CollisionExpertOptions tight, loose;
+  tight.pregrasp_limit = 0.002;
+  loose.pregrasp_limit = 0.02;
+  const auto off = experts::CollisionExpert().prepare(scene);
+  const auto t = experts::CollisionExpert(tight).prepare(scene);
+  const auto l = experts::CollisionExpert(loose).prepare(scene);
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene full = planner.buildScene(f.model, f.features, 3);
+  std::vector<Grasp> g = planner.seedGrasps(full, 400, 9);
+  std::stable_sort(g.begin(), g.end(), [](const Grasp& a, const Grasp& b) { return a.type < b.type; });
+  int flagged_tight = 0, flagged_loose = 0;
+  std::size_t i = 0;
+  while (i < g.size()) {
+    std::size_t j = i;
+    while (j < g.size() && g[j].type == g[i].type) ++j;
+    std::vector<Pose> poses, one;
+    for (std::size_t k = i; k < j; ++k) {
+      f.hand->forwardKinematics(g[k].wrist, g[k].joints, one);
+      poses.insert(poses.end(), one.begin(), one.end());
+    }
+    ExpertBatch b{g[i].type, g.data() + i, j - i, poses.data()};
+    std::vector<double> v0(j - i), vt(j - i), vtr(j - i), vl(j - i);
+    off->evaluate(b, v0.data());
+    t->evaluate(b, vt.data());
+    t->evaluateReference(b, vtr.data());
+    l->evaluate(b, vl.data());
+    for (std::size_t k = 0; k < j - i; ++k) {
+      EXPECT_EQ(vt[k], vtr[k]);
+      const bool ft = vt[k] != v0[k], fl = vl[k] != v0[k];
+      if (ft) EXPECT_EQ(vt[k], v0[k] - experts::CollisionExpertOptions::kUnreachablePenalty);
+      if (fl) EXPECT_EQ(vl[k], v0[k] - experts::CollisionExpertOptions::kUnreachablePenalty);
+      EXPECT_TRUE(ft || !fl) << "flagged at 20 mm but not at 2 mm";
+      flagged_tight += ft;
+      flagged_loose += fl;
+    }
+    i = j;
+  }
+  std::printf("pre-grasp deeper than 2 mm: %d of %zu seed grasps; deeper than 20 mm: %d\n", flagged_tight, g.size(), flagged_loose);
+  EXPECT_GT(flagged_tight, flagged_loose);
+  EXPECT_LT(flagged_tight, static_cast<int>(g.size()));
+  experts::CollisionExpertOptions bad;
+  bad.pregrasp_limit = -0.001;
+  EXPECT_THROW(experts::CollisionExpert{bad}, InputError);
+}
+
 TEST(CollisionFast, ApproachListsMustMatch) {
   experts::CollisionExpertOptions o;
   o.approach_weights.pop_back();
