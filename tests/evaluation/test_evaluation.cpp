@@ -251,11 +251,20 @@ TEST(EvaluationRun, ReportsFailsOneObjectAndResumes) {
   EXPECT_EQ(again.trials_run, 0u);
   EXPECT_EQ(again.records.size(), 4u);
   EXPECT_EQ(readFile((fs::path(o.out_dir) / "results.jsonl").string()), store);
-  // A changed configuration (other hash) is not reused: its trials run again, the other's stay.
+  // Another thread count changes no result, so it keeps every trial too.
+  o.threads = 1;
+  const EvalResult one_thread = runEvaluation(o, host);
+  EXPECT_EQ(one_thread.trials_run, 0u);
+  EXPECT_EQ(readFile((fs::path(o.out_dir) / "results.jsonl").string()), store);
+  EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "results.jsonl.previous-1"));
+  o.threads = 2;
+  // A changed configuration (other hash) is not reused: its trials run again, the other's stay,
+  // and the old store is kept whole beside the new one (nothing the user had is lost).
   o.configurations[1].driver_overrides.back() = "driver.params.friction=0.9";
   const EvalResult changed = runEvaluation(o, host);
   EXPECT_EQ(changed.trials_run, 2u);
   EXPECT_EQ(changed.records.size(), 4u);
+  EXPECT_EQ(readFile((fs::path(o.out_dir) / "results.jsonl.previous-1").string()), store);
 
   // Ctrl-C before the first object: nothing runs, the (empty) report is still written, marked
   // incomplete, and the caller learns that the run was interrupted.

@@ -332,9 +332,17 @@ EvalResult runEvaluation(const EvalOptions& o, const PluginHost& host) {
       throw InputError("configuration '" + c.name + "': " + e.what());
     }
     pc.resolved.planner_yaml = pc.setup.config_yaml;
-    // Threads do not change results (Planner::plan), so they do not enter the hash.
-    pc.resolved.hash = fnv1a("poegrasp-evaluate/1\nviews " + std::to_string(o.views) + "\nmodel " + model_hash + "\n" +
-                             pc.resolved.planner_yaml + "\n" + pc.resolved.driver_yaml);
+    // Threads do not change results (Planner::plan), so they do not enter the hash: it is taken
+    // over the graph resolved without --threads (the resolved graph above holds the count), so
+    // a run resumed with another --threads keeps its trials.
+    std::string hashed_planner_yaml = pc.resolved.planner_yaml;
+    if (pc.request.threads) {
+      PlanRequest unthreaded = pc.request;
+      unthreaded.threads.reset();
+      hashed_planner_yaml = setupPlanner(unthreaded, host).config_yaml;
+    }
+    pc.resolved.hash = fnv1a("poegrasp-evaluate/2\nviews " + std::to_string(o.views) + "\nmodel " + model_hash + "\n" +
+                             hashed_planner_yaml + "\n" + pc.resolved.driver_yaml);
     pc.plan_source = configs.size();
     for (std::size_t k = 0; k < configs.size(); ++k)
       if (configs[k].resolved.planner_yaml == pc.resolved.planner_yaml) {
@@ -369,13 +377,15 @@ EvalResult runEvaluation(const EvalOptions& o, const PluginHost& host) {
   RecordStore store((fs::path(o.out_dir) / "results.jsonl").string());
   const std::string store_path = (fs::path(o.out_dir) / "results.jsonl").string();
   if (o.resume && fs::exists(store_path)) {
-    std::istringstream in(readFile(store_path));
+    const std::string previous = readFile(store_path);
+    std::istringstream in(previous);
     std::string line;
-    std::size_t n = 0, kept = 0;
+    std::size_t n = 0, kept = 0, records = 0;
     while (std::getline(in, line)) {
       ++n;
       if (line.empty()) continue;
       TrialRecord r;
+      ++records;
       try {
         r = recordFromJson(line, store_path + ":" + std::to_string(n));
       } catch (const InputError& e) {
@@ -396,6 +406,19 @@ EvalResult runEvaluation(const EvalOptions& o, const PluginHost& host) {
         }
     }
     log::info("evaluate: --resume: " + std::to_string(kept) + " finished trials kept from " + store_path);
+    if (kept < records) {
+      // The store is rewritten below with this run's records only: keep the old one whole, so
+      // trials of another configuration (or another objects list) are not lost.
+      std::string keep_path;
+      for (int k = 1;; ++k) {
+        keep_path = store_path + ".previous-" + std::to_string(k);
+        if (!fs::exists(keep_path)) break;
+      }
+      writeFileAtomic(keep_path, previous);
+      log::warn("evaluate: --resume: " + std::to_string(records - kept) + " of " + std::to_string(records) +
+                " stored trials do not match this run (another configuration, hash, objects list or seed count) "
+                "and run again; the old store is kept as " + keep_path);
+    }
   }
   store.write();  // without --resume, an old store is replaced
 
