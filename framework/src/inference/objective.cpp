@@ -194,7 +194,9 @@ std::size_t Objective::selectTop(std::vector<Grasp>& grasps, std::size_t keep) c
     if (best.size() == keep && keep > 0) threshold = best.front();
     done = end;
   }
-  for (std::size_t i = done; i < n; ++i) grasps[i].log_normalised = ninf;  // never kept: below the threshold
+  // Every grasp after `done` is below the threshold, and at least `keep` evaluated ones are at or
+  // above it: ranking the evaluated ones is enough.
+  grasps.resize(done);
   std::stable_sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
     if (a.log_normalised != b.log_normalised) return a.log_normalised > b.log_normalised;
     return a.id < b.id;

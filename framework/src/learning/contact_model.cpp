@@ -105,16 +105,33 @@ double ContactModel::logConditional(const Pose& u, const Eigen::Vector2d& r) con
 
 bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale,
                                      double* log_marginal, std::vector<double>* scratch) const {
-  // Eq. 7: the conditional is a mixture over kernels with weights w_j N_2(r | r_j) / M(r).
-  // Three passes: the largest term, the sum (which is also M(r), returned for Alg. 1's weight),
-  // and the cumulative search, which stops at the pick (half the kernels on average). The inline
-  // exp (arguments <= 0) replaces a libm call per kernel; this loop is most of Alg. 1's time.
+  // Eq. 7: the conditional is a mixture over kernels with weights w_j N_2(r | r_j) / M(r). The
+  // terms are exponentiated relative to a shift, summed (the sum is also M(r), returned for
+  // Alg. 1's weight), and the cumulative search stops at the pick (half the kernels on average).
+  // The inline exp (arguments <= 0) replaces a libm call per kernel; this is most of Alg. 1's time.
   const std::size_t n = kernels_.size();
   if (n == 0) return false;
   const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale);
+  // The pick and the kernel's perturbation, given the shifted weights' sum and the weights.
+  auto draw = [&](double shift, double sum, auto&& weight) {
+    if (log_marginal) *log_marginal = shift + std::log(sum);
+    const double x = rng.uniform() * sum;
+    double acc = 0.0;
+    std::size_t pick = n - 1;
+    for (std::size_t j = 0; j < n; ++j) {
+      acc += weight(j);
+      if (x < acc) {
+        pick = j;
+        break;
+      }
+    }
+    const ContactKernel& k = kernels_[pick];
+    u = Pose(sampleGaussian3(rng, k.u.p, bw_.sigma_p), sampleVmf(rng, k.u.q, bw_.kappa_q));
+    return true;
+  };
   if (scratch) {
-    // One exp per kernel: t_j <= max_j log w_j + c (the quadratic is >= 0, and rounding is
-    // monotone), so the shifted terms are <= 0 without a pass for the maximum.
+    // One exp per kernel, kept: t_j <= max_j log w_j + c (the quadratic is >= 0, and rounding
+    // is monotone), so the shifted terms are <= 0 without a pass for the maximum.
     const double bound = max_log_w_ + t.c;
     scratch->resize(n);
     double* e = scratch->data();
@@ -123,42 +140,15 @@ bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u
       e[j] = expNonPositive(t(j) - bound);
       sum += e[j];
     }
-    if (sum > 1e-280) {  // else: every term far below the bound; the exact maximum below
-      if (log_marginal) *log_marginal = bound + std::log(sum);
-      const double x = rng.uniform() * sum;
-      double acc = 0.0;
-      std::size_t pick = n - 1;
-      for (std::size_t j = 0; j < n; ++j) {
-        acc += e[j];
-        if (x < acc) {
-          pick = j;
-          break;
-        }
-      }
-      const ContactKernel& k = kernels_[pick];
-      u = Pose(sampleGaussian3(rng, k.u.p, bw_.sigma_p), sampleVmf(rng, k.u.q, bw_.kappa_q));
-      return true;
-    }
+    // Else every term lies far below the bound: the exact maximum below.
+    if (sum > 1e-280) return draw(bound, sum, [e](std::size_t j) { return e[j]; });
   }
   double mx = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));
   if (!std::isfinite(mx)) return false;
   double sum = 0.0;
   for (std::size_t j = 0; j < n; ++j) sum += expNonPositive(t(j) - mx);
-  if (log_marginal) *log_marginal = mx + std::log(sum);
-  const double x = rng.uniform() * sum;
-  double acc = 0.0;
-  std::size_t pick = n - 1;
-  for (std::size_t j = 0; j < n; ++j) {
-    acc += expNonPositive(t(j) - mx);
-    if (x < acc) {
-      pick = j;
-      break;
-    }
-  }
-  const ContactKernel& k = kernels_[pick];
-  u = Pose(sampleGaussian3(rng, k.u.p, bw_.sigma_p), sampleVmf(rng, k.u.q, bw_.kappa_q));
-  return true;
+  return draw(mx, sum, [&](std::size_t j) { return expNonPositive(t(j) - mx); });
 }
 
 bool ContactModel::sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale) const {
