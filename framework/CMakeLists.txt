@@ -5,7 +5,9 @@ add_library(poegrasp::core ALIAS poegrasp_core)
 target_include_directories(poegrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(poegrasp_core PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::filesystem ${CMAKE_DL_LIBS})
-target_compile_options(poegrasp_core PRIVATE -Wall -Wextra)
+# -ffp-contract=off: the instruction-set clones of the hot loops (core/simd.hpp) must round like
+# the baseline build, which has no fused multiply-add.
+target_compile_options(poegrasp_core PRIVATE -Wall -Wextra -ffp-contract=off)
 target_compile_definitions(poegrasp_core PUBLIC
   POEGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   POEGRASP_DEFAULT_PLUGIN_DIR="${POEGRASP_PLUGIN_DIR}"

@@ -4,7 +4,12 @@
 // object-sized shell, K_C = 1000 in 20 joints).
 #include <benchmark/benchmark.h>
 
+#include "poegrasp/camera/depth_camera.hpp"
+#include "poegrasp/features/surface_features.hpp"
 #include "poegrasp/hand/urdf_hand.hpp"
+#include "poegrasp/learning/demonstration.hpp"
+#include "poegrasp/learning/learner.hpp"
+#include "poegrasp/objects/object_model.hpp"
 #include "poegrasp/inference/query_density.hpp"
 #include "poegrasp/learning/configuration_model.hpp"
 #include "poegrasp/learning/contact_model.hpp"
@@ -41,6 +46,66 @@ void queryDensity(benchmark::State& st, bool reference) {
     const Pose& x = s[i++ & 1023];
     benchmark::DoNotOptimize(reference ? d.logDensityReference(x, cap) : d.logDensity(x, cap));
   }
+}
+// The real thing: the query densities of all five shipped grasp types on a 1-view scan of
+// ../shared's mug (the one-view preset's K_Q = 5000), queried at poses drawn from each density
+// (where annealing spends its evaluations). Built once; time per link evaluation, averaged over
+// every link of every type.
+struct RealDensities {
+  std::vector<QueryDensity> densities;
+  std::vector<std::vector<Pose>> poses;
+};
+const RealDensities& realDensities() {
+  static const RealDensities r = [] {
+    RealDensities out;
+    const auto hand = loadUrdfHand(defaultHandUrdfPath());
+    std::vector<Demonstration> demos;
+    for (const auto& p : shippedDemonstrationPaths()) demos.push_back(loadDemonstration(p, hand->description().numJoints()));
+    const ModelFile model = learnModel(*hand, demos, LearningOptions{}, FeatureOptions{});
+    ScanOptions so;
+    so.views = 1;
+    const ScanResult scan = scanMesh(loadObjectDir(std::string(POEGRASP_SOURCE_DIR) + "/../shared/data/objects/ycb/025_mug").mesh, 0.0, so, 1);
+    const FeatureCloud features = computeFeatures(scan.cloud, FeatureOptions{}, 1);
+    std::uint64_t seed = 1;
+    for (const auto& type : model.types)
+      for (const auto& contact : type.contacts) {
+        out.densities.push_back(buildQueryDensity(contact, features, QueryDensityOptions{}, seed++));
+        Rng rng(seed);
+        std::vector<Pose> poses;
+        for (int k = 0; k < 64; ++k) poses.push_back(out.densities.back().sample(rng));
+        out.poses.push_back(poses);
+      }
+    return out;
+  }();
+  return r;
+}
+void queryDensityReal(benchmark::State& st, bool reference) {
+  const RealDensities& r = realDensities();
+  std::size_t i = 0, n = 0;
+  for (auto _ : st) {
+    const std::size_t d = (i / 64) % r.densities.size();
+    const Pose& x = r.poses[d][i & 63];
+    benchmark::DoNotOptimize(reference ? r.densities[d].logDensityReference(x) : r.densities[d].logDensity(x));
+    ++i, ++n;
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(n));
+  // Kernels within the cut-off per query (what any exact method must sum), and K_Q.
+  double within = 0.0, total = 0.0;
+  for (std::size_t d = 0; d < r.densities.size(); ++d) {
+    const QueryDensity& q = r.densities[d];
+    const double a = 1.0 / (2.0 * q.sigmaP() * q.sigmaP());
+    for (const Pose& x : r.poses[d]) {
+      for (const Pose& k : q.kernels()) {
+        const double d2 = a * (k.p - x.p).squaredNorm() + q.kappa() * (1.0 - std::min(1.0, std::abs(k.q.dot(x.q))));
+        within += d2 <= QueryDensityOptions{}.cutoff;
+      }
+      total += 1.0;
+    }
+  }
+  st.counters["within"] = within / total;
+  double sp = 0.0;
+  for (const auto& q : r.densities) sp += q.sigmaP();
+  st.counters["sigma_p_mm"] = 1e3 * sp / static_cast<double>(r.densities.size());
 }
 ConfigurationModel configModel() {
   Rng rng(5);
@@ -100,6 +165,8 @@ BENCHMARK_CAPTURE(queryDensity, index_cap100, false)
     ->Args({500, 8, 100})->Args({2000, 8, 100})->Args({5000, 8, 100})->Args({20000, 8, 100});
 BENCHMARK_CAPTURE(queryDensity, index_cap20, false)
     ->Args({500, 8, 20})->Args({2000, 8, 20})->Args({5000, 8, 20})->Args({20000, 8, 20});
+BENCHMARK_CAPTURE(queryDensityReal, index, false);
+BENCHMARK_CAPTURE(queryDensityReal, brute_force, true);
 BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);

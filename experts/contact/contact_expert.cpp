@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/inference/query_density.hpp"
@@ -23,12 +24,46 @@ class PreparedContact : public PreparedExpert {
       for (const auto& q : type) mx = std::max(mx, q.rawWeightSum());
       std::vector<double> offsets;
       for (const auto& q : type) offsets.push_back(o.weight_by_match && mx > 0 ? std::log(q.rawWeightSum() / mx) : 0.0);
+      // Upper bounds of the links still to come: rest[i] bounds the sum of terms i, i+1, ...
+      std::vector<double> rest(type.size() + 1, 0.0);
+      for (std::size_t i = type.size(); i-- > 0;) rest[i] = rest[i + 1] + offsets[i] + type[i].maxLog();
       offsets_.push_back(offsets);
+      rest_.push_back(rest);
     }
     links_ = static_cast<std::size_t>(scene.hand->description().numLinks());
   }
   void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false); }
   void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true); }
+  double upperBound(int type) const override { return rest_[static_cast<std::size_t>(type)][0]; }
+  bool prunes() const override { return true; }
+  // The links in the order of evaluate(), so a value that clears its floor is the same sum, bit
+  // for bit; a candidate stops being evaluated once its partial sum plus the bound of the links
+  // left is below its floor (log Q_i <= maxLog() for every link: the terms can only fall).
+  void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override {
+    const auto& dens = scene_.densities[static_cast<std::size_t>(b.type)];
+    const auto& off = offsets_[static_cast<std::size_t>(b.type)];
+    const auto& rest = rest_[static_cast<std::size_t>(b.type)];
+    const double ninf = -std::numeric_limits<double>::infinity();
+    // out[k] = -inf marks a candidate already known to be below its floor.
+    auto below = [&](std::size_t k, std::size_t i) {
+      // The partial sum and the bound are each rounded (a few ulps of sums of ~100); the slack
+      // keeps the test conservative.
+      const double bound = out[k] + rest[i];
+      return bound + 1e-9 * (1.0 + std::abs(out[k]) + std::abs(rest[i])) < floors[k];
+    };
+    for (std::size_t k = 0; k < b.size; ++k) {
+      out[k] = 0.0;
+      if (below(k, 0)) out[k] = ninf;
+    }
+    for (std::size_t i = 0; i < dens.size(); ++i) {
+      const std::size_t link = static_cast<std::size_t>(dens[i].link());
+      for (std::size_t k = 0; k < b.size; ++k) {
+        if (out[k] == ninf) continue;
+        out[k] += off[i] + dens[i].logDensity(b.link_poses[k * links_ + link], cap_);
+        if (i + 1 < dens.size() && below(k, i + 1)) out[k] = ninf;
+      }
+    }
+  }
 
  private:
   void run(const ExpertBatch& b, double* out, bool reference) const {
@@ -48,7 +83,7 @@ class PreparedContact : public PreparedExpert {
     }
   }
   const PlanningScene& scene_;
-  std::vector<std::vector<double>> offsets_;
+  std::vector<std::vector<double>> offsets_, rest_;
   std::size_t links_ = 0;
   int cap_ = 0;
 };

@@ -14,6 +14,8 @@ poegrasp::ParamSchema schema() {
   s.addDouble("position_step", 0.002).range(0, 1).withUnit("m").withDoc("wrist step at T = 1");
   s.addDouble("orientation_kappa", 1000.0).range(1e-3, 1e9).withDoc("vMF concentration of the wrist step at T = 1 (divided by T^2)");
   s.addDouble("joint_step", 0.015708).range(0, 1).withUnit("rad").withDoc("joint step at T = 1");
+  s.addBool("bounded_acceptance", true)
+      .withDoc("evaluate a proposal only as far as the acceptance test needs (same grasps, faster); false: in full");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
@@ -31,6 +33,7 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.position_step = p.getDouble("position_step");
   o.orientation_kappa = p.getDouble("orientation_kappa");
   o.joint_step = p.getDouble("joint_step");
+  o.bounded_acceptance = p.getBool("bounded_acceptance");
   return std::make_shared<poegrasp::optimisers::SimulatedAnnealing>(o);
 }
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/interrupt.hpp"
@@ -42,6 +43,8 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
   objective.evaluateLikelihood(grasps);
   report.evaluations += grasps.size();
   std::vector<Grasp> proposals;
+  std::vector<double> floors;
+  std::vector<char> table_rejects;
   for (int k = 1; k <= o.steps; ++k) {
     interrupt::throwIfRequested();  // Ctrl-C: stop between steps (nothing is written half-way)
     if (std::find(o.selection_steps.begin(), o.selection_steps.end(), k) != o.selection_steps.end()) {
@@ -75,17 +78,39 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
         g.joints = hand.clampAndCouple(g.joints);
       }
     });
-    objective.evaluateLikelihood(proposals);
-    report.evaluations += proposals.size();
+    // The acceptance test below needs a proposal's exact value only if it might be accepted.
+    // With u the step's uniform draw, a proposal is accepted iff delta >= 0 or u < e^{delta /
+    // scale}, i.e. only if L_new > L_old + scale log u: that is its floor, lowered by a margin
+    // that covers the rounding of exp, log and the subtraction, so a proposal below it is
+    // rejected by the exact test too. Where u = 0 (floor -inf) or the grasp is not finite, the
+    // exact value is computed (and everywhere with bounded_acceptance off). Outcomes are the same as evaluating every proposal in full
+    // (test_fast_paths), at a fraction of the cost: most proposals are rejected.
     const double scale = o.energy * t;
+    const std::uint64_t accept_seed = step_seed ^ 0x5851F42D4C957F2DULL;
+    floors.assign(grasps.size(), -std::numeric_limits<double>::infinity());
+    table_rejects.assign(grasps.size(), 0);
     for (std::size_t m = 0; m < grasps.size(); ++m) {
       // A step through the table is never taken: the table is known, unlike the object's
       // hidden side, and grasps through it are pruned at the end anyway (Sec. 5.2).
+      table_rejects[m] = !grasps[m].table_collision;
+      Rng rng(accept_seed, grasps[m].id);
+      const double u = rng.uniform();
+      const double l = grasps[m].log_likelihood;
+      if (o.bounded_acceptance && u > 0 && std::isfinite(l))
+        floors[m] = l + scale * std::log(u) - (1e-8 * scale + 1e-11 * (1.0 + std::abs(l)));
+    }
+    objective.evaluateLikelihoodAbove(proposals, floors, table_rejects);
+    report.evaluations += proposals.size();
+    std::size_t dbg_pruned = 0, dbg_acc = 0;
+    for (std::size_t m = 0; m < grasps.size(); ++m) {
+      if (proposals[m].log_likelihood == -std::numeric_limits<double>::infinity()) { ++dbg_pruned; continue; }  // below its floor
+      if (getenv("DBG")) { Rng rng(accept_seed, grasps[m].id); if (proposals[m].log_likelihood - grasps[m].log_likelihood >= 0 || rng.uniform() < std::exp((proposals[m].log_likelihood - grasps[m].log_likelihood) / scale)) ++dbg_acc; }
       if (proposals[m].table_collision && !grasps[m].table_collision) continue;
       const double delta = proposals[m].log_likelihood - grasps[m].log_likelihood;
-      Rng rng(step_seed ^ 0x5851F42D4C957F2DULL, grasps[m].id);
+      Rng rng(accept_seed, grasps[m].id);
       if (delta >= 0 || rng.uniform() < std::exp(delta / scale)) std::swap(grasps[m], proposals[m]);
     }
+    if (getenv("DBG") && k % 25 == 1) fprintf(stderr, "step %d n %zu pruned %zu accepted %zu\n", k, grasps.size(), dbg_pruned, dbg_acc);
     if (k % 50 == 0 || k == o.steps) log::progress("simulated annealing", static_cast<std::size_t>(k), static_cast<std::size_t>(o.steps));
   }
   report.collision_evaluations += objective.selectTop(grasps, grasps.size());

@@ -20,6 +20,9 @@ struct SimulatedAnnealingOptions {
   double position_step = 0.002;           ///< m at T = 1: |N(0, position_step T)| along a random direction
   double orientation_kappa = 1000.0;      ///< vMF concentration at T = 1, divided by T^2
   double joint_step = 0.015708;           ///< rad at T = 1: N(0, joint_step T) per joint
+  /// Evaluate a proposal only as far as its acceptance test needs (Objective::evaluateLikelihoodAbove):
+  /// the same grasps, faster. Off: every proposal in full (the reference of the fast path).
+  bool bounded_acceptance = true;
   void validate() const;
 };
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "experts/collision/collision_expert.hpp"
 #include "experts/configuration/configuration_expert.hpp"
@@ -344,6 +345,84 @@ TEST(ObjectiveFast, SelectTopEqualsFullSelection) {
     }
     if (keep == seeds.size()) EXPECT_EQ(evaluated, seeds.size());
     if (keep <= 400) EXPECT_LT(evaluated, seeds.size()) << "keep " << keep << ": nothing was skipped";
+  }
+}
+
+// Alg. 2's acceptance step needs a proposal's exact value only where it clears a threshold
+// (Objective::evaluateLikelihoodAbove): above its floor a grasp gets exactly evaluateLikelihood's
+// values; below it, or through the table where the table rejects, log_likelihood = -inf. Floors
+// straddle the exact values (some a hair above and below) so both sides are exercised, and the
+// contact expert's partial-sum bound really stops early somewhere.
+TEST(ObjectiveFast, BoundedLikelihoodExactAboveTheFloorAndMarkedBelow) {
+  const Fixture& f = fixture();
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  ObjectiveOptions oo = f.options.objective;
+  oo.threads = 2;
+  const Objective objective(scene, f.experts, oo);
+  std::vector<Grasp> exact = planner.seedGrasps(scene, 3000, 5);
+  std::vector<Grasp> bounded = exact;
+  objective.evaluateLikelihood(exact);
+  Rng rng(11);
+  std::vector<double> floors(exact.size());
+  std::vector<char> table(exact.size());
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    const double l = exact[i].log_likelihood;
+    switch (i % 5) {
+      case 0: floors[i] = -std::numeric_limits<double>::infinity(); break;
+      case 1: floors[i] = l + 1e-9; break;  // just above: must be marked
+      case 2: floors[i] = l - 1e-9; break;  // just below: must be exact
+      case 3: floors[i] = l + rng.uniform(-50.0, 50.0); break;
+      default: floors[i] = l + 200.0; break;  // far above: stops at an early link
+    }
+    table[i] = i % 3 == 0;
+  }
+  objective.evaluateLikelihoodAbove(bounded, floors, table);
+  std::size_t marked = 0, kept = 0;
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    const bool below = exact[i].log_likelihood < floors[i] || (table[i] && exact[i].table_collision);
+    if (below) {
+      EXPECT_EQ(bounded[i].log_likelihood, -std::numeric_limits<double>::infinity()) << i;
+      ++marked;
+    } else {
+      ASSERT_EQ(bounded[i].log_likelihood, exact[i].log_likelihood) << i;
+      EXPECT_EQ(bounded[i].log_contact, exact[i].log_contact);
+      EXPECT_EQ(bounded[i].log_configuration, exact[i].log_configuration);
+      ++kept;
+    }
+    EXPECT_EQ(bounded[i].table_collision, exact[i].table_collision);
+  }
+  EXPECT_GT(marked, exact.size() / 4);
+  EXPECT_GT(kept, exact.size() / 4);
+  EXPECT_THROW(objective.evaluateLikelihoodAbove(bounded, std::vector<double>(3), table), InternalError);
+}
+
+// Annealing with bounded acceptance (the default) takes exactly the steps of annealing that
+// evaluates every proposal in full.
+TEST(ObjectiveFast, BoundedAcceptanceAnnealsIdentically) {
+  const Fixture& f = fixture();
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  ObjectiveOptions oo = f.options.objective;
+  oo.threads = 2;
+  const Objective objective(scene, f.experts, oo);
+  std::vector<Grasp> a = planner.seedGrasps(scene, 600, 6), b = a;
+  optimisers::SimulatedAnnealingOptions so;
+  so.steps = 40;
+  so.selection_steps = {1, 20};
+  so.keep_fraction = 0.5;
+  so.bounded_acceptance = true;
+  const optimisers::SimulatedAnnealing fast(so);
+  so.bounded_acceptance = false;
+  const optimisers::SimulatedAnnealing full(so);
+  fast.optimise(objective, a, 91);
+  full.optimise(objective, b, 91);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].id, b[i].id) << i;
+    EXPECT_EQ(a[i].log_normalised, b[i].log_normalised);
+    EXPECT_EQ((a[i].wrist.p - b[i].wrist.p).norm(), 0.0);
+    EXPECT_EQ((a[i].joints - b[i].joints).norm(), 0.0);
   }
 }
 

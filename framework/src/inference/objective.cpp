@@ -32,6 +32,14 @@ Objective::Objective(const PlanningScene& scene, std::vector<std::shared_ptr<con
     prepared_.push_back(e->prepare(scene));
     terms_.push_back(e->term());
   }
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t e = 0; e < prepared_.size(); ++e)
+      if (prepared_[e]->prunes() == (pass == 1)) order_.push_back(e);
+  for (const auto& p : prepared_) {
+    std::vector<double> ub;
+    for (std::size_t t = 0; t < scene.densities.size(); ++t) ub.push_back(p->upperBound(static_cast<int>(t)));
+    upper_.push_back(std::move(ub));
+  }
 }
 
 void Objective::parallelFor(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) const {
@@ -72,10 +80,14 @@ double Objective::normalisedWith(const Grasp& g, double collision) const {
 
 void Objective::evaluate(std::vector<Grasp>& grasps, Mode mode) const { evaluateRange(grasps, 0, grasps.size(), mode); }
 
-void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std::size_t last, Mode mode) const {
+void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std::size_t last, Mode mode,
+                              const double* floors, const char* table_rejects) const {
   const bool selection = mode != Mode::Likelihood;
   const bool reference = mode == Mode::SelectionReference;
   const bool collision_only = mode == Mode::CollisionOnly;
+  const bool bounded = floors != nullptr;
+  const double ninf = -std::numeric_limits<double>::infinity();
+  const double inf = std::numeric_limits<double>::infinity();
   const Hand& hand = *scene_.hand;
   const std::size_t links = static_cast<std::size_t>(hand.description().numLinks());
   // Group by type: experts evaluate batches of one type. Candidates of one type are contiguous
@@ -86,7 +98,8 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
     // Scratch per block (a block is >= 32 candidates): no allocation per candidate, and no
     // thread-local state outliving the plugins.
     std::vector<Pose> poses, one;
-    std::vector<double> values;
+    std::vector<double> values, expert_floors;
+    std::vector<char> out;  // bounded mode: known to be below its floor (or rejected by the table)
     poses.reserve((end - begin) * links);
     one.reserve(links);
     values.reserve(end - begin);
@@ -95,6 +108,7 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
       std::size_t j = i;
       while (j < end && grasps[j].type == grasps[i].type) ++j;
       const std::size_t n = j - i;
+      const std::size_t type = static_cast<std::size_t>(grasps[i].type);
       if (poses.size() < n * links) poses.resize(n * links);
       for (std::size_t k = 0; k < n; ++k) {
         hand.forwardKinematics(grasps[i + k].wrist, grasps[i + k].joints, one);
@@ -103,18 +117,41 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
       ExpertBatch batch{grasps[i].type, &grasps[i], n, poses.data()};
       if (values.size() < n) values.resize(n);
       for (std::size_t k = 0; k < n; ++k) {
+        Grasp& g = grasps[i + k];
         if (!collision_only) {
-          grasps[i + k].log_contact = 0.0;
-          grasps[i + k].log_configuration = 0.0;
+          g.log_contact = 0.0;
+          g.log_configuration = 0.0;
+          g.table_collision = collidesWithTable(poses.data() + k * links);
         }
-        if (selection) grasps[i + k].log_collision = 0.0;
+        if (selection) g.log_collision = 0.0;
       }
-      for (std::size_t e = 0; e < prepared_.size(); ++e) {
+      if (bounded) {
+        out.assign(n, 0);
+        expert_floors.resize(n);
+        for (std::size_t k = 0; k < n; ++k) out[k] = table_rejects[i + k] != 0 && grasps[i + k].table_collision;
+      }
+      for (std::size_t oi = 0; oi < order_.size(); ++oi) {
+        const std::size_t e = order_[oi];
         if (terms_[e] == ExpertTerm::Collision ? !selection : collision_only) continue;
-        if (reference)
+        if (reference) {
           prepared_[e]->evaluateReference(batch, values.data());
-        else
+        } else if (bounded && prepared_[e]->prunes()) {
+          // This expert's floor: the grasp's floor less the exact terms so far and the bounds of
+          // the likelihood experts still to come (+inf: already out, nothing to compute).
+          double later = 0.0;
+          for (std::size_t oj = oi + 1; oj < order_.size(); ++oj)
+            if (terms_[order_[oj]] != ExpertTerm::Collision) later += upper_[order_[oj]][type];
+          for (std::size_t k = 0; k < n; ++k) {
+            const Grasp& g = grasps[i + k];
+            const double f = floors[i + k] - (g.log_contact + g.log_configuration) - later;
+            expert_floors[k] = out[k] ? inf : (std::isnan(f) ? ninf : f);
+          }
+          prepared_[e]->evaluateAbove(batch, expert_floors.data(), values.data());
+          for (std::size_t k = 0; k < n; ++k)
+            if (values[k] < expert_floors[k]) out[k] = 1;
+        } else {
           prepared_[e]->evaluate(batch, values.data());
+        }
         for (std::size_t k = 0; k < n; ++k) {
           Grasp& g = grasps[i + k];
           switch (terms_[e]) {
@@ -128,7 +165,7 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
         Grasp& g = grasps[i + k];
         if (!collision_only) {
           g.log_likelihood = g.log_contact + g.log_configuration;  // Eq. 23
-          g.table_collision = collidesWithTable(poses.data() + k * links);
+          if (bounded && (out[k] || g.log_likelihood < floors[i + k])) g.log_likelihood = ninf;
         }
         if (selection) g.log_normalised = normalised(g);
       }
@@ -138,6 +175,12 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
 }
 
 void Objective::evaluateLikelihood(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Likelihood); }
+void Objective::evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
+                                        const std::vector<char>& table_rejects) const {
+  if (floors.size() != grasps.size() || table_rejects.size() != grasps.size())
+    throw InternalError("objective: evaluateLikelihoodAbove needs one floor and one table flag per grasp");
+  evaluateRange(grasps, 0, grasps.size(), Mode::Likelihood, floors.data(), table_rejects.data());
+}
 void Objective::evaluateSelection(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Selection); }
 void Objective::evaluateSelectionReference(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::SelectionReference); }
 

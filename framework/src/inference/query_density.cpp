@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/simd.hpp"
 #include "poegrasp/math/fast_exp.hpp"
 
 namespace poegrasp {
@@ -44,8 +45,10 @@ QueryDensity::QueryDensity(int link, std::vector<Pose> kernels, std::vector<doub
 namespace {
 // Kernels per leaf of the tree: small enough that a leaf's bound prunes, large enough that the
 // per-node bound (a box distance, a 4-D dot product and a square root) is paid once per several
-// kernels (docs/performance.md, micro-benchmarks).
-constexpr std::uint32_t kLeafSize = 32;
+// kernels. 64 since the distance loop runs 8 lanes wide (core/simd.hpp): on the mug's real query
+// densities (queryDensityReal in bench/micro) 16, 32, 64, 128 and 256 took 8.7, 6.6, 5.9, 5.8
+// and 6.0 us per evaluation (docs/performance.md, "Update 5").
+constexpr std::uint32_t kLeafSize = 64;
 // Nodes are pruned only when their bound exceeds the threshold by this much (in units of d2):
 // the bound and the kernel distance are rounded differently, and a kernel at the threshold must
 // never be lost to rounding (it would change a value by ~e^-12 relative). The cone radius gets
@@ -238,6 +241,13 @@ inline void QueryDensity::pushChildren(const Node& n, const double* s, double a,
 }
 
 namespace {
+// The sum of e^{x_i} over a run of exponents, added in order: the exps first (a loop that
+// vectorises: expNonPositive has no branches), then the sequential sum (floating-point sums
+// are never reassociated), so the value is the same as adding each term as it is made.
+inline void addExps(const double* x, int n, double* tmp, double& sum) {
+  for (int i = 0; i < n; ++i) tmp[i] = expNonPositive(x[i]);
+  for (int i = 0; i < n; ++i) sum += tmp[i];
+}
 struct Neighbour {  // trivially constructible: the cap's heap lives uninitialised on the stack
   double d2;
   std::uint32_t j;     // kernel index: tree order in the fast path, kernels() order in the reference
@@ -252,7 +262,8 @@ bool nearer(const Neighbour& x, const Neighbour& y) { return x.d2 < y.d2 || (x.d
 // radius shrinks as K_Q grows and the cost stays near k + log K_Q). Terms w_j e^{-d2} are summed
 // directly: the weights are normalised (log w_j <= 0) and d2 <= cutoff, so nothing overflows,
 // and the inline expNonPositive is within a few ulp of std::exp (the reference's): test_fast_paths.
-double QueryDensity::logDensity(const Pose& pose, int cap) const {
+// Compiled for AVX2 and AVX-512 as well (core/simd.hpp), with the same values.
+POEGRASP_HOT_CLONES double QueryDensity::logDensity(const Pose& pose, int cap) const {
   const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
   // Bounds in world coordinates (s), kernel distances relative to origin_ (r, ax2).
   const double s[7] = {pose.p.x(), pose.p.y(), pose.p.z(), pose.q.w(), pose.q.x(), pose.q.y(), pose.q.z()};
@@ -266,7 +277,7 @@ double QueryDensity::logDensity(const Pose& pose, int cap) const {
   stack[top++] = {0, root_bound};
   if (cap <= 0) {
     constexpr int kBlock = 64;
-    double exponents[kBlock + kLeafSize];
+    double exponents[kBlock + kLeafSize], tmp[kBlock + kLeafSize];
     int pending = 0;
     double sum = 0.0;
     const double limit = cutoff_ + kSlack;
@@ -284,14 +295,14 @@ double QueryDensity::logDensity(const Pose& pose, int cap) const {
           pending += d2[i] <= cutoff_;
         }
         if (pending >= kBlock) {
-          for (int i = 0; i < pending; ++i) sum += expNonPositive(exponents[i]);
+          addExps(exponents, pending, tmp, sum);
           pending = 0;
         }
         continue;
       }
       pushChildren(n, s, a, limit, stack, top);
     }
-    for (int i = 0; i < pending; ++i) sum += expNonPositive(exponents[i]);
+    addExps(exponents, pending, tmp, sum);
     return finish(sum);
   }
   // Capped: the candidates within the threshold are collected branch-free; whenever 2k have

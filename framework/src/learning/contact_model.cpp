@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/simd.hpp"
 #include "poegrasp/math/fast_exp.hpp"
 
 namespace poegrasp {
@@ -103,8 +104,9 @@ double ContactModel::logConditional(const Pose& u, const Eigen::Vector2d& r) con
   return logDensity(u, r) - logMarginal(r);
 }
 
-bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale,
-                                     double* log_marginal, std::vector<double>* scratch) const {
+POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u,
+                                                         double bandwidth_scale, double* log_marginal,
+                                                         std::vector<double>* scratch) const {
   // Eq. 7: the conditional is a mixture over kernels with weights w_j N_2(r | r_j) / M(r). The
   // terms are exponentiated relative to a shift, summed (the sum is also M(r), returned for
   // Alg. 1's weight), and the cumulative search stops at the pick (half the kernels on average).
@@ -135,11 +137,10 @@ bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u
     const double bound = max_log_w_ + t.c;
     scratch->resize(n);
     double* e = scratch->data();
+    // Two loops: the exps vectorise (core/simd.hpp's clones), the in-order sum does not.
+    for (std::size_t j = 0; j < n; ++j) e[j] = expNonPositive(t(j) - bound);
     double sum = 0.0;
-    for (std::size_t j = 0; j < n; ++j) {
-      e[j] = expNonPositive(t(j) - bound);
-      sum += e[j];
-    }
+    for (std::size_t j = 0; j < n; ++j) sum += e[j];
     // Else every term lies far below the bound: the exact maximum below.
     if (sum > 1e-280) return draw(bound, sum, [e](std::size_t j) { return e[j]; });
   }

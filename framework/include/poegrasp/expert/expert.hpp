@@ -3,6 +3,7 @@
 // prepared expert evaluates batches of candidates of one grasp type, returning natural-log values
 // (finite wherever a finite penalty is meant, never -inf by underflow).
 #pragma once
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +33,19 @@ class PreparedExpert {
   virtual void evaluate(const ExpertBatch& batch, double* out) const = 0;
   /// The brute-force reference (same values within a stated tolerance); default: evaluate().
   virtual void evaluateReference(const ExpertBatch& batch, double* out) const { evaluate(batch, out); }
+
+  // Bounded evaluation, for tests that only need to know whether a value clears a threshold
+  // (Alg. 2's acceptance step rejects most proposals: docs/performance.md, "Update 5").
+  /// An upper bound of every value evaluate() returns for candidates of grasp type `type`
+  /// (+inf: none known). Must hold in floating point, rounding included.
+  virtual double upperBound(int /*type*/) const { return std::numeric_limits<double>::infinity(); }
+  /// True if evaluateAbove() can stop early; the objective evaluates such experts after the others,
+  /// so that their floors are as high as the exact terms allow.
+  virtual bool prunes() const { return false; }
+  /// Like evaluate(), except where a candidate's value is below floors[k]: then out[k] may be any
+  /// value below floors[k] (the expert may stop as soon as it knows). Where the value is >=
+  /// floors[k], out[k] must equal what evaluate() returns, bit for bit. Default: evaluate().
+  virtual void evaluateAbove(const ExpertBatch& batch, const double* /*floors*/, double* out) const { evaluate(batch, out); }
 };
 
 class Expert : public Component {

@@ -32,6 +32,14 @@ class Objective {
   /// Fills log_contact, log_configuration and log_likelihood (Eq. 23) and table_collision of
   /// every grasp.
   void evaluateLikelihood(std::vector<Grasp>& grasps) const;
+  /// evaluateLikelihood for a test against thresholds (Alg. 2's acceptance step). A grasp whose
+  /// Eq. 23 value is >= floors[k] and, where table_rejects[k] != 0, that clears the table gets
+  /// exactly the values evaluateLikelihood gives, bit for bit; any other grasp gets log_likelihood
+  /// = -inf (its other terms unspecified), often at a fraction of the cost: the experts that
+  /// prune (PreparedExpert::prunes) stop once a grasp is known to fall short. Both vectors have
+  /// one entry per grasp; a floor of -inf asks for the exact value.
+  void evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
+                               const std::vector<char>& table_rejects) const;
   /// Also fills log_collision, table_collision and log_normalised (Eq. 26, with W of Eq. 24-25).
   void evaluateSelection(std::vector<Grasp>& grasps) const;
   /// Same as evaluateSelection but with every expert's brute-force reference.
@@ -59,12 +67,18 @@ class Objective {
  private:
   enum class Mode { Likelihood, Selection, SelectionReference, CollisionOnly };
   void evaluate(std::vector<Grasp>& grasps, Mode mode) const;
-  void evaluateRange(std::vector<Grasp>& grasps, std::size_t begin, std::size_t end, Mode mode) const;
+  void evaluateRange(std::vector<Grasp>& grasps, std::size_t begin, std::size_t end, Mode mode,
+                     const double* floors = nullptr, const char* table_rejects = nullptr) const;
   /// log ||L^g|| of g with log_collision taken as `collision`.
   double normalisedWith(const Grasp& g, double collision) const;
   const PlanningScene& scene_;
   std::vector<std::shared_ptr<const PreparedExpert>> prepared_;
   std::vector<ExpertTerm> terms_;
+  /// The experts' evaluation order: those that do not prune first, so that the floors passed to
+  /// those that do are as high as the exact terms make them (the same order in every mode).
+  std::vector<std::size_t> order_;
+  /// upper_[e][type]: PreparedExpert::upperBound of expert e for each grasp type.
+  std::vector<std::vector<double>> upper_;
   ObjectiveOptions options_;
 };
 

@@ -72,6 +72,10 @@ class QueryDensity {
   double logDensityReference(const Pose& s, int max_neighbours = 0) const;
   /// The value of a kernel of average weight exactly at the cut-off: the finite floor.
   double floorLog() const { return floor_log_; }
+  /// An upper bound of logDensity() and logDensityReference() at any pose: the weights sum to 1
+  /// and every kernel peaks at e^{log_norm}, so log Q <= log_norm; 1e-9 covers the rounding of
+  /// the weights' sum (K_Q ulps) and of the exponentials.
+  double maxLog() const { return log_norm_ + 1e-9; }
   /// A pose drawn from Q_i (kernel by weight, then perturbed by the kernel).
   Pose sample(Rng& rng) const;
 

@@ -11,12 +11,15 @@
 namespace poegrasp {
 
 inline double expNonPositive(double x) {
-  if (!(x > -708.0)) return 0.0;  // also NaN -> 0
+  // Written without branches or integer conversions so that loops of it vectorise (the
+  // instruction-set clones of core/simd.hpp); the values are those of the scalar form.
   constexpr double kLog2e = 1.4426950408889634074;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;  // high bits of ln 2 (exact product with k)
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
-  const double kd = std::nearbyint(x * kLog2e);
-  const double r = (x - kd * kLn2Hi) - kd * kLn2Lo;
+  const bool in_range = x > -708.0;  // false for NaN too
+  const double xc = in_range ? x : 0.0;
+  const double kd = std::nearbyint(xc * kLog2e);  // in [-1021, 0]
+  const double r = (xc - kd * kLn2Hi) - kd * kLn2Lo;
   // Horner, 1/n! coefficients up to n = 13.
   double p = 1.0 / 6227020800.0;
   p = p * r + 1.0 / 479001600.0;
@@ -32,11 +35,15 @@ inline double expNonPositive(double x) {
   p = p * r + 0.5;
   p = p * r + 1.0;
   p = p * r + 1.0;
-  const std::int64_t k = static_cast<std::int64_t>(kd);  // in [-1022, 0]
-  const std::uint64_t bits = static_cast<std::uint64_t>(k + 1023) << 52;
+  // 2^k: adding 2^52 + 1023 puts the integer k + 1023 (in [2, 1023]) in the low mantissa bits,
+  // exactly; shifting those bits into the exponent field (the high bits fall off) gives 2^k.
+  const double biased = kd + (4503599627370496.0 + 1023.0);
+  std::uint64_t bits;
+  std::memcpy(&bits, &biased, sizeof bits);
+  bits <<= 52;
   double two_k;
   std::memcpy(&two_k, &bits, sizeof two_k);
-  return p * two_k;
+  return in_range ? p * two_k : 0.0;
 }
 
 }  // namespace poegrasp
