@@ -61,13 +61,18 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
     const double t = o.steps == 1 ? o.t_first : o.t_first + (o.t_last - o.t_first) * (k - 1) / (o.steps - 1);
     // Proposals (reference-parameters.md, the original's): each candidate draws from its own
     // stream for this step, so the result does not depend on the thread count.
-    // Element-wise copy into the same-sized buffers: no allocation after the first step.
     proposals.resize(grasps.size());
-    std::copy(grasps.begin(), grasps.end(), proposals.begin());
+    floors.resize(grasps.size());
+    table_rejects.resize(grasps.size());
     const std::uint64_t step_seed = seed ^ (0xA24BAED4963EE407ULL * static_cast<std::uint64_t>(k));
+    const std::uint64_t accept_seed = step_seed ^ 0x5851F42D4C957F2DULL;
+    const double scale = o.energy * t;
+    const double ninf = -std::numeric_limits<double>::infinity();
     objective.parallelFor(proposals.size(), [&](std::size_t b, std::size_t e) {
       for (std::size_t m = b; m < e; ++m) {
+        // Element-wise copy into the same-sized buffers: no allocation after the first step.
         Grasp& g = proposals[m];
+        g = grasps[m];
         Rng rng(step_seed, g.id);
         const double step = std::abs(rng.normal(0.0, o.position_step * t));
         g.wrist.p += rng.unitVector() * step;
@@ -76,41 +81,36 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
         // Hand::clampAndCouple returns a new vector (one allocation per proposal, the only one
         // left in the loop; an in-place overload on Hand would remove it).
         g.joints = hand.clampAndCouple(g.joints);
+        // The acceptance test below needs a proposal's exact value only if it might be
+        // accepted. With u the step's uniform draw, a proposal is accepted iff delta >= 0 or
+        // u < e^{delta / scale}, i.e. only if L_new > L_old + scale log u: that is its floor,
+        // lowered by a margin that covers the rounding of exp, log and the subtraction, so a
+        // proposal below it is rejected by the exact test too. Where u = 0 (floor -inf), the
+        // grasp is not finite or bounded_acceptance is off, the exact value is computed.
+        // A step through the table is never taken: the table is known, unlike the object's
+        // hidden side, and grasps through it are pruned at the end anyway (Sec. 5.2).
+        table_rejects[m] = !grasps[m].table_collision;
+        Rng accept(accept_seed, grasps[m].id);
+        const double u = accept.uniform();
+        const double l = grasps[m].log_likelihood;
+        floors[m] = o.bounded_acceptance && u > 0 && std::isfinite(l)
+                        ? l + scale * std::log(u) - (1e-8 * scale + 1e-11 * (1.0 + std::abs(l)))
+                        : ninf;
       }
     });
-    // The acceptance test below needs a proposal's exact value only if it might be accepted.
-    // With u the step's uniform draw, a proposal is accepted iff delta >= 0 or u < e^{delta /
-    // scale}, i.e. only if L_new > L_old + scale log u: that is its floor, lowered by a margin
-    // that covers the rounding of exp, log and the subtraction, so a proposal below it is
-    // rejected by the exact test too. Where u = 0 (floor -inf) or the grasp is not finite, the
-    // exact value is computed (and everywhere with bounded_acceptance off). Outcomes are the same as evaluating every proposal in full
-    // (test_fast_paths), at a fraction of the cost: most proposals are rejected.
-    const double scale = o.energy * t;
-    const std::uint64_t accept_seed = step_seed ^ 0x5851F42D4C957F2DULL;
-    floors.assign(grasps.size(), -std::numeric_limits<double>::infinity());
-    table_rejects.assign(grasps.size(), 0);
-    for (std::size_t m = 0; m < grasps.size(); ++m) {
-      // A step through the table is never taken: the table is known, unlike the object's
-      // hidden side, and grasps through it are pruned at the end anyway (Sec. 5.2).
-      table_rejects[m] = !grasps[m].table_collision;
-      Rng rng(accept_seed, grasps[m].id);
-      const double u = rng.uniform();
-      const double l = grasps[m].log_likelihood;
-      if (o.bounded_acceptance && u > 0 && std::isfinite(l))
-        floors[m] = l + scale * std::log(u) - (1e-8 * scale + 1e-11 * (1.0 + std::abs(l)));
-    }
+    // Outcomes are those of evaluating every proposal in full (test_fast_paths,
+    // BoundedAcceptanceAnnealsIdentically), at a fraction of the cost: most proposals are rejected.
     objective.evaluateLikelihoodAbove(proposals, floors, table_rejects);
     report.evaluations += proposals.size();
-    std::size_t dbg_pruned = 0, dbg_acc = 0;
-    for (std::size_t m = 0; m < grasps.size(); ++m) {
-      if (proposals[m].log_likelihood == -std::numeric_limits<double>::infinity()) { ++dbg_pruned; continue; }  // below its floor
-      if (getenv("DBG")) { Rng rng(accept_seed, grasps[m].id); if (proposals[m].log_likelihood - grasps[m].log_likelihood >= 0 || rng.uniform() < std::exp((proposals[m].log_likelihood - grasps[m].log_likelihood) / scale)) ++dbg_acc; }
-      if (proposals[m].table_collision && !grasps[m].table_collision) continue;
-      const double delta = proposals[m].log_likelihood - grasps[m].log_likelihood;
-      Rng rng(accept_seed, grasps[m].id);
-      if (delta >= 0 || rng.uniform() < std::exp(delta / scale)) std::swap(grasps[m], proposals[m]);
-    }
-    if (getenv("DBG") && k % 25 == 1) fprintf(stderr, "step %d n %zu pruned %zu accepted %zu\n", k, grasps.size(), dbg_pruned, dbg_acc);
+    objective.parallelFor(grasps.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t m = b; m < e; ++m) {
+        if (proposals[m].log_likelihood == ninf) continue;  // below its floor
+        if (proposals[m].table_collision && !grasps[m].table_collision) continue;
+        const double delta = proposals[m].log_likelihood - grasps[m].log_likelihood;
+        Rng accept(accept_seed, grasps[m].id);
+        if (delta >= 0 || accept.uniform() < std::exp(delta / scale)) std::swap(grasps[m], proposals[m]);
+      }
+    });
     if (k % 50 == 0 || k == o.steps) log::progress("simulated annealing", static_cast<std::size_t>(k), static_cast<std::size_t>(o.steps));
   }
   report.collision_evaluations += objective.selectTop(grasps, grasps.size());
