@@ -1,5 +1,6 @@
-// A fixed pool of worker threads over [0, n) in blocks claimed in order. Callers write each
-// item's result to its own slot, so results never depend on the thread count or on timing.
+// Blocks of [0, n) claimed in order by the caller and a process-wide pool of worker threads
+// (started on first use, kept for the process). Callers write each item's result to its own
+// slot, so results never depend on the thread count or on timing.
 #pragma once
 #include <cstddef>
 #include <functional>
