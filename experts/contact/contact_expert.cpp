@@ -32,25 +32,31 @@ class PreparedContact : public PreparedExpert {
     }
     links_ = static_cast<std::size_t>(scene.hand->description().numLinks());
   }
-  void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false); }
-  void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true); }
+  void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false, nullptr); }
+  void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true, nullptr); }
   double upperBound(int type) const override { return rest_[static_cast<std::size_t>(type)][0]; }
   bool prunes() const override { return true; }
-  // The links in the order of evaluate(), so a value that clears its floor is the same sum, bit
-  // for bit; a candidate stops being evaluated once its partial sum plus the bound of the links
-  // left is below its floor (log Q_i <= maxLog() for every link: the terms can only fall).
-  void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override {
+  void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override { run(b, out, false, floors); }
+
+ private:
+  // With floors: a candidate stops being evaluated once its partial sum plus the bound of the
+  // links left is below its floor (log Q_i <= maxLog() for every link: the terms can only fall),
+  // and gets -inf; the others add the same links in the same order, so their values are those
+  // of evaluate(), bit for bit.
+  void run(const ExpertBatch& b, double* out, bool reference, const double* floors) const {
     const auto& dens = scene_.densities[static_cast<std::size_t>(b.type)];
     const auto& off = offsets_[static_cast<std::size_t>(b.type)];
     const auto& rest = rest_[static_cast<std::size_t>(b.type)];
     const double ninf = -std::numeric_limits<double>::infinity();
-    // out[k] = -inf marks a candidate already known to be below its floor.
     auto below = [&](std::size_t k, std::size_t i) {
       // The partial sum and the bound are each rounded (a few ulps of sums of ~100); the slack
       // keeps the test conservative.
-      const double bound = out[k] + rest[i];
-      return bound + 1e-9 * (1.0 + std::abs(out[k]) + std::abs(rest[i])) < floors[k];
+      return floors && out[k] + rest[i] + 1e-9 * (1.0 + std::abs(out[k]) + std::abs(rest[i])) < floors[k];
     };
+    // Link-major: one query density's kernels (a few hundred kB) stay in cache across the whole
+    // batch instead of all of a type's densities being streamed for every candidate. Each
+    // candidate still adds its links in ascending order, so the sums are the same as
+    // candidate-major ones, bit for bit.
     for (std::size_t k = 0; k < b.size; ++k) {
       out[k] = 0.0;
       if (below(k, 0)) out[k] = ninf;
@@ -58,27 +64,10 @@ class PreparedContact : public PreparedExpert {
     for (std::size_t i = 0; i < dens.size(); ++i) {
       const std::size_t link = static_cast<std::size_t>(dens[i].link());
       for (std::size_t k = 0; k < b.size; ++k) {
-        if (out[k] == ninf) continue;
-        out[k] += off[i] + dens[i].logDensity(b.link_poses[k * links_ + link], cap_);
-        if (i + 1 < dens.size() && below(k, i + 1)) out[k] = ninf;
-      }
-    }
-  }
-
- private:
-  void run(const ExpertBatch& b, double* out, bool reference) const {
-    const auto& dens = scene_.densities[static_cast<std::size_t>(b.type)];
-    const auto& off = offsets_[static_cast<std::size_t>(b.type)];
-    // Link-major: one query density's kernels (a few hundred kB) stay in cache across the whole
-    // batch instead of all of a type's densities being streamed for every candidate. Each
-    // candidate still adds its links in ascending order, so the sums are the same as
-    // candidate-major ones, bit for bit.
-    std::fill(out, out + b.size, 0.0);
-    for (std::size_t i = 0; i < dens.size(); ++i) {
-      const std::size_t link = static_cast<std::size_t>(dens[i].link());
-      for (std::size_t k = 0; k < b.size; ++k) {
+        if (out[k] == ninf) continue;  // below its floor (never -inf otherwise: log Q_i is finite)
         const Pose& p = b.link_poses[k * links_ + link];
         out[k] += off[i] + (reference ? dens[i].logDensityReference(p, cap_) : dens[i].logDensity(p, cap_));
+        if (i + 1 < dens.size() && below(k, i + 1)) out[k] = ninf;
       }
     }
   }

@@ -43,7 +43,7 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
   objective.evaluateLikelihood(grasps);
   report.evaluations += grasps.size();
   std::vector<Grasp> proposals;
-  std::vector<double> floors;
+  std::vector<double> floors, draws;  // per candidate: its acceptance floor and uniform draw u
   std::vector<char> table_rejects;
   for (int k = 1; k <= o.steps; ++k) {
     interrupt::throwIfRequested();  // Ctrl-C: stop between steps (nothing is written half-way)
@@ -63,6 +63,7 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
     // stream for this step, so the result does not depend on the thread count.
     proposals.resize(grasps.size());
     floors.resize(grasps.size());
+    draws.resize(grasps.size());
     table_rejects.resize(grasps.size());
     const std::uint64_t step_seed = seed ^ (0xA24BAED4963EE407ULL * static_cast<std::uint64_t>(k));
     const std::uint64_t accept_seed = step_seed ^ 0x5851F42D4C957F2DULL;
@@ -89,9 +90,9 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
         // grasp is not finite or bounded_acceptance is off, the exact value is computed.
         // A step through the table is never taken: the table is known, unlike the object's
         // hidden side, and grasps through it are pruned at the end anyway (Sec. 5.2).
-        table_rejects[m] = !grasps[m].table_collision;
+        table_rejects[m] = o.bounded_acceptance && !grasps[m].table_collision;
         Rng accept(accept_seed, grasps[m].id);
-        const double u = accept.uniform();
+        const double u = draws[m] = accept.uniform();
         const double l = grasps[m].log_likelihood;
         floors[m] = o.bounded_acceptance && u > 0 && std::isfinite(l)
                         ? l + scale * std::log(u) - (1e-8 * scale + 1e-11 * (1.0 + std::abs(l)))
@@ -107,8 +108,7 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
         if (proposals[m].log_likelihood == ninf) continue;  // below its floor
         if (proposals[m].table_collision && !grasps[m].table_collision) continue;
         const double delta = proposals[m].log_likelihood - grasps[m].log_likelihood;
-        Rng accept(accept_seed, grasps[m].id);
-        if (delta >= 0 || accept.uniform() < std::exp(delta / scale)) std::swap(grasps[m], proposals[m]);
+        if (delta >= 0 || draws[m] < std::exp(delta / scale)) std::swap(grasps[m], proposals[m]);
       }
     });
     if (k % 50 == 0 || k == o.steps) log::progress("simulated annealing", static_cast<std::size_t>(k), static_cast<std::size_t>(o.steps));

@@ -314,16 +314,34 @@ TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {
   }
 }
 
+namespace {
+// The fixture's planner, its scene (seed 3) and an objective on 2 threads. Not copyable: the
+// objective refers to the scene.
+struct TwoThreadObjective {
+  static ObjectiveOptions twoThreads(ObjectiveOptions o) {
+    o.threads = 2;
+    return o;
+  }
+  explicit TwoThreadObjective(const Fixture& f)
+      : planner(f.hand, f.experts, {}, f.options),
+        scene(planner.buildScene(f.model, f.features, 3)),
+        objective(scene, f.experts, twoThreads(f.options.objective)) {}
+  TwoThreadObjective(const TwoThreadObjective&) = delete;
+  const Planner planner;
+  const PlanningScene scene;
+  const Objective objective;
+};
+}  // namespace
+
 // A selection step computes the collision expert only where it can change what is kept
 // (Objective::selectTop): the kept grasps, their order and every value equal those of the full
 // evaluation, sort and truncation, at several keep fractions.
 TEST(ObjectiveFast, SelectTopEqualsFullSelection) {
   const Fixture& f = fixture();
-  const Planner planner(f.hand, f.experts, {}, f.options);
-  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
-  ObjectiveOptions oo = f.options.objective;
-  oo.threads = 2;
-  const Objective objective(scene, f.experts, oo);
+  const TwoThreadObjective t(f);
+  const Planner& planner = t.planner;
+  const PlanningScene& scene = t.scene;
+  const Objective& objective = t.objective;
   std::vector<Grasp> seeds = planner.seedGrasps(scene, 4000, 4);
   objective.evaluateLikelihood(seeds);  // the state selectTop expects: Eq. 23 current
   for (const std::size_t keep : {std::size_t{1}, std::size_t{40}, std::size_t{400}, std::size_t{2000}, seeds.size()}) {
@@ -355,11 +373,10 @@ TEST(ObjectiveFast, SelectTopEqualsFullSelection) {
 // contact expert's partial-sum bound really stops early somewhere.
 TEST(ObjectiveFast, BoundedLikelihoodExactAboveTheFloorAndMarkedBelow) {
   const Fixture& f = fixture();
-  const Planner planner(f.hand, f.experts, {}, f.options);
-  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
-  ObjectiveOptions oo = f.options.objective;
-  oo.threads = 2;
-  const Objective objective(scene, f.experts, oo);
+  const TwoThreadObjective t(f);
+  const Planner& planner = t.planner;
+  const PlanningScene& scene = t.scene;
+  const Objective& objective = t.objective;
   std::vector<Grasp> exact = planner.seedGrasps(scene, 3000, 5);
   std::vector<Grasp> bounded = exact;
   objective.evaluateLikelihood(exact);
@@ -401,11 +418,10 @@ TEST(ObjectiveFast, BoundedLikelihoodExactAboveTheFloorAndMarkedBelow) {
 // evaluates every proposal in full.
 TEST(ObjectiveFast, BoundedAcceptanceAnnealsIdentically) {
   const Fixture& f = fixture();
-  const Planner planner(f.hand, f.experts, {}, f.options);
-  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
-  ObjectiveOptions oo = f.options.objective;
-  oo.threads = 2;
-  const Objective objective(scene, f.experts, oo);
+  const TwoThreadObjective t(f);
+  const Planner& planner = t.planner;
+  const PlanningScene& scene = t.scene;
+  const Objective& objective = t.objective;
   std::vector<Grasp> a = planner.seedGrasps(scene, 600, 6), b = a;
   optimisers::SimulatedAnnealingOptions so;
   so.steps = 40;
