@@ -17,6 +17,8 @@ void NloptRefinementOptions::validate() const {
   if (max_evaluations < 1 || max_evaluations > 1000000) throw InputError("nlopt refinement 'max_evaluations': must be in [1, 1e6]");
   if (max_candidates < 0) throw InputError("nlopt refinement 'max_candidates': must be >= 0");
   if (!(xtol > 0)) throw InputError("nlopt refinement 'xtol': must be > 0");
+  if (!(initial_step_position >= 0) || !(initial_step_rotation >= 0) || !(initial_step_joint >= 0))
+    throw InputError("nlopt refinement 'initial_step_*': must be >= 0 (0: NLopt's default)");
 }
 
 NloptRefinement::NloptRefinement(NloptRefinementOptions options) : options_(std::move(options)) { options_.validate(); }
@@ -88,6 +90,16 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
       opt.set_maxeval(options_.max_evaluations);
       opt.set_xtol_rel(options_.xtol);
       std::vector<double> x = param.start();
+      if (options_.initial_step_position > 0 || options_.initial_step_rotation > 0 || options_.initial_step_joint > 0) {
+        // NLopt's default per coordinate where a step is 0, as NLopt itself would choose it.
+        std::vector<double> dx(x.size());
+        opt.get_initial_step(x, dx);
+        for (std::size_t i = 0; i < dx.size(); ++i) {
+          const double want = i < 3 ? options_.initial_step_position : i < 6 ? options_.initial_step_rotation : options_.initial_step_joint;
+          if (want > 0) dx[i] = want;
+        }
+        opt.set_initial_step(dx);
+      }
       double value = 0.0;
       try {
         opt.optimize(x, value);

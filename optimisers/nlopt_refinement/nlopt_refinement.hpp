@@ -12,6 +12,14 @@ struct NloptRefinementOptions {
   int max_evaluations = 200;         ///< per candidate, [1, 1e6]
   int max_candidates = 0;            ///< refine only the best N by Eq. 23 (0: all)
   double xtol = 1e-5;                ///< relative x tolerance
+  /// First trust-region / simplex steps: wrist position (m), wrist rotation (rad), joints (rad).
+  /// 0 keeps NLopt's default: a quarter of the box, or 3/4 of the way to the nearer bound, which
+  /// for a joint is 0.39 rad mid-range and a few hundredths near a limit. A uniform joint step
+  /// on the scale of the contact kernels (0.02 rad moves a fingertip ~2 mm) spends BOBYQA's first
+  /// 2n+1 probes better (docs/performance.md, Update 6: time to quality).
+  double initial_step_position = 0.0;
+  double initial_step_rotation = 0.0;
+  double initial_step_joint = 0.0;
   LocalBounds bounds;
   void validate() const;
 };

@@ -9,6 +9,9 @@ poegrasp::ParamSchema schema() {
   s.addInt("max_evaluations", 200).range(1, 1e6).withDoc("evaluations of Eq. 23 per candidate");
   s.addInt("max_candidates", 0).range(0, 1e9).withDoc("refine only the best N candidates (0: all)");
   s.addDouble("xtol", 1e-5).range(1e-12, 1).withDoc("relative tolerance on x");
+  s.addDouble("initial_step_position", 0.0).range(0, 0.1).withUnit("m").withDoc("first wrist step (0: NLopt's default, a quarter of the box)");
+  s.addDouble("initial_step_rotation", 0.0).range(0, 3.14159).withUnit("rad").withDoc("first wrist turn (0: NLopt's default)");
+  s.addDouble("initial_step_joint", 0.0).range(0, 3.14159).withUnit("rad").withDoc("first joint step (0: NLopt's default, a quarter of the joint's range)");
   s.addDouble("position_bound", 0.01).range(1e-6, 0.1).withUnit("m").withDoc("largest wrist move per axis");
   s.addDouble("rotation_bound", 0.2).range(1e-6, 3.14159).withUnit("rad").withDoc("largest wrist turn per axis");
   return s;
@@ -19,6 +22,9 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.max_evaluations = static_cast<int>(p.getInt("max_evaluations"));
   o.max_candidates = static_cast<int>(p.getInt("max_candidates"));
   o.xtol = p.getDouble("xtol");
+  o.initial_step_position = p.getDouble("initial_step_position");
+  o.initial_step_rotation = p.getDouble("initial_step_rotation");
+  o.initial_step_joint = p.getDouble("initial_step_joint");
   o.bounds.position = p.getDouble("position_bound");
   o.bounds.rotation = p.getDouble("rotation_bound");
   return std::make_shared<poegrasp::optimisers::NloptRefinement>(o);

@@ -76,3 +76,4 @@ TEST(Optimisers, EveryChainRunsFromItsConfig) {
     for (const auto& p : r.grasps) EXPECT_TRUE(std::isfinite(p.grasp.log_normalised)) << name;
   }
 }
+

@@ -14,6 +14,9 @@
 #include "poegrasp/learning/teach.hpp"
 
 #include <cstdio>
+#include <map>
+
+#include "poegrasp/core/error.hpp"
 
 using namespace poegrasp;
 
@@ -197,4 +200,39 @@ TEST(Transfer, RefinedBestGraspIsAtLeastAsLikelyAsTheDemonstrationAndTouchesLike
     EXPECT_LT(f.nearest_mean, 0.01);
     EXPECT_LT(f.best_mean, 0.015);
   }
+}
+
+// BOBYQA's first 2n+1 evaluations probe x0 +- step along each coordinate (moved inwards by at most
+// one more step where x0 lies within a step of a bound), so with exactly that many evaluations a
+// refined grasp can differ from its start by at most two steps per coordinate.
+TEST(Refinement, NloptInitialStepBoundsTheFirstProbes) {
+  const Transfer t("pinch");
+  const Planner planner = t.planner();
+  const PlanningScene ps = planner.buildScene(t.model, t.test_features, 4);
+  const Objective objective(ps, planner.experts(), planner.options().objective);
+  const std::vector<Grasp> seeds = planner.seedGrasps(ps, 40, 5);
+  int n_independent = 0;
+  for (const auto& j : planner.hand().description().joints) n_independent += j.independent() ? 1 : 0;
+  const int probes = 2 * (6 + n_independent) + 1;
+  auto largestJointMove = [&](double step) {
+    optimisers::NloptRefinementOptions o;
+    o.max_evaluations = probes;
+    o.initial_step_joint = step;
+    std::vector<Grasp> after = seeds;
+    optimisers::NloptRefinement(o).optimise(objective, after, 1);
+    double largest = 0.0;
+    std::map<std::uint64_t, const Grasp*> start;
+    for (const auto& b : seeds) start[b.id] = &b;
+    for (const auto& a : after) largest = std::max(largest, (a.joints - start[a.id]->joints).cwiseAbs().maxCoeff());
+    return largest;
+  };
+  const double small = largestJointMove(0.002);
+  EXPECT_LE(small, 2 * 0.002 + 1e-9);
+  EXPECT_GT(small, 0.0) << "no probe improved any candidate";
+  // The contrast: with NLopt's default steps (0.0375 rad for a joint at 0.05 rad above its lower
+  // limit, 0.39 rad mid-range), the probes that improve a candidate move a joint further.
+  EXPECT_GT(largestJointMove(0.0), 2 * 0.002 + 1e-3) << "NLopt's default step should move further";
+  optimisers::NloptRefinementOptions bad;
+  bad.initial_step_joint = -0.1;
+  EXPECT_THROW(optimisers::NloptRefinement{bad}, InputError);
 }
