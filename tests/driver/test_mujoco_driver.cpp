@@ -233,12 +233,8 @@ TEST(MujocoDriverPlugin, BuildsFromAConfigGraph) {
   }
 }
 
-// Each shipped demonstration (hands/dlr_hit2/demonstrations) lifts its own training object when
-// its recorded path is executed (issue 6). DISABLED until the demonstrations pass: at the time of
-// writing their grasps leave the fingers ~2 mm off the surface with the thumb (or the fingers at
-// their joint limits) barely closing during the approach, so the squeeze of evaluation.md adds no
-// force (run with --gtest_also_run_disabled_tests to see each verdict).
-// Issue 6: each of the five shipped demonstrations lifts its own training object in physics.
+// Issue 6: each of the five shipped demonstrations (hands/dlr_hit2/demonstrations) lifts its own
+// training object in physics when its recorded path is executed.
 TEST(MujocoDriver, ShippedDemonstrationsLiftTheirObjects) {
   const std::filesystem::path dir = std::filesystem::path(POEGRASP_SOURCE_DIR) / "hands/dlr_hit2/demonstrations";
   ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir;
