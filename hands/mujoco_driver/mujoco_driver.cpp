@@ -173,6 +173,25 @@ struct Scene {
     links.erase(std::unique(links.begin(), links.end()), links.end());
     return links;
   }
+  /// The hand's contact forces on the object (after mj_forward or a step): the sum of the normal
+  /// forces (N) and the net force in the world frame (N), for the debug log.
+  void handForceOnObject(double& normal_sum, Vec3& net) const {
+    normal_sum = 0;
+    net = Vec3::Zero();
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& c = d->contact[i];
+      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+      const bool obj1 = b1 == object && body_link[b2] >= 0, obj2 = b2 == object && body_link[b1] >= 0;
+      if (!obj1 && !obj2) continue;
+      mjtNum f[6];
+      mj_contactForce(m, d, i, f);  // in the contact frame: normal first; the force on geom2
+      Vec3 w = Vec3::Zero();
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) w[k] += f[r] * c.frame[3 * r + k];
+      normal_sum += f[0];
+      net += obj2 ? w : Vec3(-w);  // the force on the object
+    }
+  }
   /// Deepest hand-object or hand-table penetration among MuJoCo's contacts (after mj_forward).
   /// Deepest hand-object penetration among MuJoCo's contacts (the contacts' softness shows here).
   double objectPenetration() const {
@@ -226,6 +245,8 @@ void Options::validate() const {
   if (condim != 3 && condim != 4 && condim != 6) bad("condim", "must be 3, 4 or 6");
   if (cone != "elliptic" && cone != "pyramidal") bad("cone", "must be elliptic or pyramidal");
   if (solver_iterations < 1) bad("solver_iterations", "must be >= 1");
+  if (!(wrist_timeconst >= 2 * timestep && wrist_timeconst <= 1))
+    bad("wrist_timeconst", "must be in [2 timestep, 1] s (MuJoCo needs at least two steps per time constant)");
   if (!(contact_timeconst >= 2 * timestep && contact_timeconst <= 1))
     bad("contact_timeconst", "must be in [2 timestep, 1] s (MuJoCo needs at least two steps per time constant)");
   if (!(contact_dampratio > 0 && contact_dampratio <= 10)) bad("contact_dampratio", "must be in (0, 10]");
@@ -311,7 +332,7 @@ Driver::Driver(std::shared_ptr<const Hand> hand, Options options) : hand_(std::m
   std::ostringstream eq, act;
   // The weld's relpose is given explicitly: in 2.2.2 the default keeps the reference-pose offset.
   eq << "    <weld name=\"wrist\" body1=\"wrist_mocap\" body2=\"" << linkBodyName(h.links[0].name)
-     << "\" relpose=\"0 0 0 1 0 0 0\" solref=\"0.004 1\"/>\n";
+     << "\" relpose=\"0 0 0 1 0 0 0\" solref=\"" << num(o_.wrist_timeconst) << " 1\"/>\n";
   for (const HandJoint& j : h.joints) {
     if (j.independent()) {
       const double t = o_.torque_limit > 0 ? o_.torque_limit : (j.effort_limit > 0 ? j.effort_limit : o_.default_torque);
@@ -490,9 +511,14 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
     std::snprintf(buf, sizeof buf, "mujoco_driver: %s t=%.3f object (%.4f %.4f %.4f) palm (%.4f %.4f %.4f) mocap (%.4f %.4f %.4f) contacts %zu pen %.1f mm obj %.1f mm",
                   name, d->time, o.p.x(), o.p.y(), o.p.z(), palm.p.x(), palm.p.y(), palm.p.z(), mc.p.x(), mc.p.y(), mc.p.z(),
                   s.touchingLinks().size(), 1e3 * s.contactPenetration(), 1e3 * s.objectPenetration());
+    double normal = 0;
+    Vec3 net;
+    s.handForceOnObject(normal, net);
+    char fbuf[120];
+    std::snprintf(fbuf, sizeof fbuf, " hand on object: normal %.2f N, net (%.2f %.2f %.2f) N", normal, net.x(), net.y(), net.z());
     std::string q;
     for (std::size_t j = 0; j < s.joint_qpos.size(); ++j) q += " " + num(std::round(d->qpos[s.joint_qpos[j]] * 1000) / 1000);
-    log::debug(std::string(buf) + " q" + q);
+    log::debug(std::string(buf) + fbuf + " q" + q);
   };
   phase("settled");
   // --- 1. penetration at the pre-grasp: the hand's convex pieces against the object's mesh surface
@@ -569,6 +595,7 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
       s.setMocap(p);
       mj_step(m, d);
       trackRise();
+      if (i == n / 10) phase("lifting");  // 2 cm up: the object has left the table or is slipping
     }
   }
   phase("lifted");

@@ -28,6 +28,9 @@ struct Options {
   /// fingers 5-12 mm into a 0.1 kg object, which then squeezes out like soap when lifted; these
   /// keep it under 1 mm, as rigid objects and padded fingers do (docs/simulation.md).
   double contact_timeconst = 0.005;  ///< s, at least 2 time steps
+  /// s: solref time constant of the weld that drives the wrist along the path (at least 2 time
+  /// steps). 0.004 holds the palm on the path whatever the object pushes back with.
+  double wrist_timeconst = 0.004;
   double contact_dampratio = 1.0;
   std::array<double, 3> contact_solimp{0.95, 0.99, 0.001};
   // Hand actuation.

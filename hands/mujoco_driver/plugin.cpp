@@ -20,6 +20,8 @@ poegrasp::ParamSchema schema() {
   s.addBool("multiccd", d.multiccd).withDoc("several contact points per convex-convex pair (MuJoCo multiccd flag)");
   s.addDouble("contact_timeconst", d.contact_timeconst).range(1e-4, 1).withUnit("s")
       .withDoc("contact solref time constant (MuJoCo's default 0.02 lets a 10 N squeeze sink fingers 5-12 mm into a light object)");
+  s.addDouble("wrist_timeconst", d.wrist_timeconst).range(1e-4, 1).withUnit("s")
+      .withDoc("solref time constant of the weld driving the wrist (larger: a more compliant arm)");
   s.addDouble("contact_dampratio", d.contact_dampratio).range(1e-3, 10).withDoc("contact solref damping ratio");
   s.addDoubleList("contact_solimp", {d.contact_solimp[0], d.contact_solimp[1], d.contact_solimp[2]})
       .withDoc("contact solimp [dmin, dmax, width (m)]; MuJoCo's default [0.9, 0.95, 0.001]");
@@ -57,6 +59,7 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   Options o;
   o.friction = p.getDouble("friction");
   o.contact_timeconst = p.getDouble("contact_timeconst");
+  o.wrist_timeconst = p.getDouble("wrist_timeconst");
   o.contact_dampratio = p.getDouble("contact_dampratio");
   {
     const std::vector<double> si = p.getDoubleList("contact_solimp");

@@ -231,6 +231,13 @@ TEST(MujocoDriverPlugin, BuildsFromAConfigGraph) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("components.driver.params.cone"), std::string::npos) << e.what();
   }
+  // A wrist weld softer than two time steps allow is refused by name.
+  try {
+    ComponentGraph::loadString(yaml + "      wrist_timeconst: 0.001\n", "inline.yaml", host).instantiateAs<HandDriver>("driver");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("wrist_timeconst"), std::string::npos) << e.what();
+  }
 }
 
 // Issue 6: each of the five shipped demonstrations (hands/dlr_hit2/demonstrations) lifts its own
