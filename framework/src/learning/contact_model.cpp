@@ -64,6 +64,7 @@ double ContactModel::logDensity(const Pose& u, const Eigen::Vector2d& r) const {
 }
 
 namespace {
+constexpr std::size_t kSumBlock = 64;  // kernels per block of sampleConditional's blocked sum
 // The term t_j = log w_j + log N_2(r | r_j, s), with the log weights precomputed (no log per
 // kernel); loops over j are branch-free and vectorise. No scratch storage: the terms are
 // recomputed in each pass (cheaper than an allocation, and no thread-local state).
@@ -135,14 +136,49 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     // One exp per kernel, kept: t_j <= max_j log w_j + c (the quadratic is >= 0, and rounding
     // is monotone), so the shifted terms are <= 0 without a pass for the maximum.
     const double bound = max_log_w_ + t.c;
-    scratch->resize(n);
+    const std::size_t nb = (n + kSumBlock - 1) / kSumBlock;
+    scratch->resize(n + nb);
     double* e = scratch->data();
-    // Two loops: the exps vectorise (core/simd.hpp's clones), the in-order sum does not.
+    double* block = e + n;
+    // The exps vectorise (core/simd.hpp's clones). The sum is blocked: within a block of 64,
+    // eight running sums (lane j mod 8) that also vectorise, added pairwise; then the blocks in
+    // order. An in-order sum of ~900 terms is a chain of dependent adds, 4 cycles each, which
+    // was most of Alg. 1's time. The order is written out, so every clone and thread count adds
+    // the same numbers in the same order: the same values everywhere.
     for (std::size_t j = 0; j < n; ++j) e[j] = expNonPositive(t(j) - bound);
     double sum = 0.0;
-    for (std::size_t j = 0; j < n; ++j) sum += e[j];
+    for (std::size_t b = 0; b < nb; ++b) {
+      const std::size_t lo = b * kSumBlock, hi = std::min(n, lo + kSumBlock);
+      double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      std::size_t j = lo;
+      for (; j + 8 <= hi; j += 8)
+        for (int l = 0; l < 8; ++l) lane[l] += e[j + static_cast<std::size_t>(l)];
+      for (int l = 0; j < hi; ++j, ++l) lane[l] += e[j];
+      block[b] = ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+      sum += block[b];
+    }
     // Else every term lies far below the bound: the exact maximum below.
-    if (sum > 1e-280) return draw(bound, sum, [e](std::size_t j) { return e[j]; });
+    if (sum > 1e-280) {
+      if (log_marginal) *log_marginal = bound + std::log(sum);
+      // The pick: the block whose running total passes x, then the kernel within it (its own
+      // in-order sum; where rounding leaves x just above the block's, its last kernel).
+      const double x = rng.uniform() * sum;
+      double acc = 0.0;
+      std::size_t b = 0;
+      while (b + 1 < nb && !(x < acc + block[b])) acc += block[b++];
+      const std::size_t lo = b * kSumBlock, hi = std::min(n, lo + kSumBlock);
+      std::size_t pick = hi - 1;
+      for (std::size_t j = lo; j < hi; ++j) {
+        acc += e[j];
+        if (x < acc) {
+          pick = j;
+          break;
+        }
+      }
+      const ContactKernel& k = kernels_[pick];
+      u = Pose(sampleGaussian3(rng, k.u.p, bw_.sigma_p), sampleVmf(rng, k.u.q, bw_.kappa_q));
+      return true;
+    }
   }
   double mx = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));

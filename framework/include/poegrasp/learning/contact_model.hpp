@@ -72,8 +72,10 @@ class ContactModel {
   /// the sample's weight, so the kernels are not scanned a second time.
   /// With `scratch` (a buffer the caller keeps between calls, resized here), each exp is computed
   /// once: the terms are taken relative to an upper bound of them instead of their maximum, kept,
-  /// and the pick scans the kept values (the exact maximum is used only when every term is
-  /// below the bound by more than ~640, where the shifted terms would underflow).
+  /// summed in blocks of 64 (eight lanes each, in a written-out order: the same value on every
+  /// instruction set), and the pick finds its block from the block sums, then its kernel within
+  /// the block (the exact maximum is used only when every term is below the bound by more than
+  /// ~640, where the shifted terms would underflow).
   bool sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0,
                          double* log_marginal = nullptr, std::vector<double>* scratch = nullptr) const;
   bool sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0) const;

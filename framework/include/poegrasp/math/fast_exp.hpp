@@ -1,8 +1,9 @@
 // exp(x) for x <= 0, for the sums of kernel terms in the hot loop of Eq. 23. glibc's exp is
 // correctly rounded but costs a function call with range checks per term; this inline version
 // (Cody-Waite reduction by ln 2, degree-13 Taylor polynomial on |r| <= ln 2 / 2, whose remainder
-// is below 5e-18 relative) stays within a few ulp of std::exp and lets the compiler keep it in
-// registers. Below -708 it returns 0 (no subnormals: such terms are far below any cut-off).
+// is below 5e-18 relative, evaluated by Estrin's scheme) stays within a few ulp of std::exp and
+// lets the compiler keep it in registers. Below -708 it returns 0 (no subnormals: such terms are
+// far below any cut-off).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -20,21 +21,16 @@ inline double expNonPositive(double x) {
   const double xc = in_range ? x : 0.0;
   const double kd = std::nearbyint(xc * kLog2e);  // in [-1021, 0]
   const double r = (xc - kd * kLn2Hi) - kd * kLn2Lo;
-  // Horner, 1/n! coefficients up to n = 13.
-  double p = 1.0 / 6227020800.0;
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  // The degree-13 Taylor polynomial (1/n! coefficients) by Estrin's scheme: pairs, then powers
+  // r^2, r^4, r^8, so the longest chain of dependent operations is 8 instead of Horner's 26.
+  // The loops of kernel terms were bound by that chain's latency, not by the arithmetic.
+  const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const double q0 = 1.0 + r, q1 = 0.5 + r * (1.0 / 6.0), q2 = 1.0 / 24.0 + r * (1.0 / 120.0),
+               q3 = 1.0 / 720.0 + r * (1.0 / 5040.0), q4 = 1.0 / 40320.0 + r * (1.0 / 362880.0),
+               q5 = 1.0 / 3628800.0 + r * (1.0 / 39916800.0), q6 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+  const double s0 = q0 + r2 * q1, s1 = q2 + r2 * q3, s2 = q4 + r2 * q5;
+  const double t0 = s0 + r4 * s1, t1 = s2 + r4 * q6;
+  const double p = t0 + r8 * t1;
   // 2^k: adding 2^52 + 1023 puts the integer k + 1023 (in [2, 1023]) in the low mantissa bits,
   // exactly; shifting those bits into the exponent field (the high bits fall off) gives 2^k.
   const double biased = kd + (4503599627370496.0 + 1023.0);
