@@ -91,12 +91,15 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
       opt.set_xtol_rel(options_.xtol);
       std::vector<double> x = param.start();
       if (options_.initial_step_position > 0 || options_.initial_step_rotation > 0 || options_.initial_step_joint > 0) {
-        // NLopt's default per coordinate where a step is 0, as NLopt itself would choose it.
+        // NLopt's default per coordinate where a step is 0, as NLopt itself would choose it. A
+        // step is at most half its box (BOBYQA needs room for x0 +- step) and a coordinate
+        // whose box is empty (a locked joint) keeps NLopt's choice.
         std::vector<double> dx(x.size());
         opt.get_initial_step(x, dx);
         for (std::size_t i = 0; i < dx.size(); ++i) {
           const double want = i < 3 ? options_.initial_step_position : i < 6 ? options_.initial_step_rotation : options_.initial_step_joint;
-          if (want > 0) dx[i] = want;
+          const double range = param.upper()[i] - param.lower()[i];
+          if (want > 0 && range > 0) dx[i] = std::min(want, 0.5 * range);
         }
         opt.set_initial_step(dx);
       }
