@@ -115,13 +115,24 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
   const std::size_t n = kernels_.size();
   if (n == 0) return false;
   const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale);
-  // The pick and the kernel's perturbation, given the shifted weights' sum and the weights.
-  auto draw = [&](double shift, double sum, auto&& weight) {
+  // The pick and the kernel's perturbation, given the shifted weights' sum and the weights. With
+  // `blocks` (the sums of consecutive runs of kSumBlock weights, which add up to `sum` in order),
+  // the running total first skips whole blocks, then scans the kernels of the block it stops in;
+  // where rounding leaves x just above that block's own in-order sum, its last kernel is picked.
+  auto draw = [&](double shift, double sum, auto&& weight, const double* blocks) {
     if (log_marginal) *log_marginal = shift + std::log(sum);
     const double x = rng.uniform() * sum;
     double acc = 0.0;
-    std::size_t pick = n - 1;
-    for (std::size_t j = 0; j < n; ++j) {
+    std::size_t lo = 0, hi = n;
+    if (blocks) {
+      const std::size_t nb = (n + kSumBlock - 1) / kSumBlock;
+      std::size_t b = 0;
+      while (b + 1 < nb && !(x < acc + blocks[b])) acc += blocks[b++];
+      lo = b * kSumBlock;
+      hi = std::min(n, lo + kSumBlock);
+    }
+    std::size_t pick = hi - 1;
+    for (std::size_t j = lo; j < hi; ++j) {
       acc += weight(j);
       if (x < acc) {
         pick = j;
@@ -158,34 +169,14 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
       sum += block[b];
     }
     // Else every term lies far below the bound: the exact maximum below.
-    if (sum > 1e-280) {
-      if (log_marginal) *log_marginal = bound + std::log(sum);
-      // The pick: the block whose running total passes x, then the kernel within it (its own
-      // in-order sum; where rounding leaves x just above the block's, its last kernel).
-      const double x = rng.uniform() * sum;
-      double acc = 0.0;
-      std::size_t b = 0;
-      while (b + 1 < nb && !(x < acc + block[b])) acc += block[b++];
-      const std::size_t lo = b * kSumBlock, hi = std::min(n, lo + kSumBlock);
-      std::size_t pick = hi - 1;
-      for (std::size_t j = lo; j < hi; ++j) {
-        acc += e[j];
-        if (x < acc) {
-          pick = j;
-          break;
-        }
-      }
-      const ContactKernel& k = kernels_[pick];
-      u = Pose(sampleGaussian3(rng, k.u.p, bw_.sigma_p), sampleVmf(rng, k.u.q, bw_.kappa_q));
-      return true;
-    }
+    if (sum > 1e-280) return draw(bound, sum, [e](std::size_t j) { return e[j]; }, block);
   }
   double mx = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));
   if (!std::isfinite(mx)) return false;
   double sum = 0.0;
   for (std::size_t j = 0; j < n; ++j) sum += expNonPositive(t(j) - mx);
-  return draw(mx, sum, [&](std::size_t j) { return expNonPositive(t(j) - mx); });
+  return draw(mx, sum, [&](std::size_t j) { return expNonPositive(t(j) - mx); }, nullptr);
 }
 
 bool ContactModel::sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale) const {
