@@ -157,17 +157,23 @@ struct Scene {
       for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * b + k] = on ? -m->opt.gravity[k] * m->body_mass[b] : 0.0;
     }
   }
+  /// The hand link of a hand-object contact, or -1 for any other contact; `object_second`: the
+  /// object is geom2 (MuJoCo's contact force acts on geom2 along the normal).
+  int handLinkOnObject(const mjContact& c, bool* object_second = nullptr) const {
+    const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+    if (object_second) *object_second = b2 == object;
+    if (b1 == object) return body_link[b2];
+    if (b2 == object) return body_link[b1];
+    return -1;
+  }
   /// Hand links touching the object (contacts within 1 mm), in link order.
   std::vector<int> touchingLinks() const {
     std::vector<int> links;
     for (int i = 0; i < d->ncon; ++i) {
       const mjContact& c = d->contact[i];
       if (c.dist > 1e-3) continue;
-      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
-      int other = -1;
-      if (b1 == object) other = b2;
-      else if (b2 == object) other = b1;
-      if (other >= 0 && body_link[other] >= 0) links.push_back(body_link[other]);
+      const int link = handLinkOnObject(c);
+      if (link >= 0) links.push_back(link);
     }
     std::sort(links.begin(), links.end());
     links.erase(std::unique(links.begin(), links.end()), links.end());
@@ -180,29 +186,25 @@ struct Scene {
     net = Vec3::Zero();
     for (int i = 0; i < d->ncon; ++i) {
       const mjContact& c = d->contact[i];
-      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
-      const bool obj1 = b1 == object && body_link[b2] >= 0, obj2 = b2 == object && body_link[b1] >= 0;
-      if (!obj1 && !obj2) continue;
+      bool object_second = false;
+      if (handLinkOnObject(c, &object_second) < 0) continue;
       mjtNum f[6];
       mj_contactForce(m, d, i, f);  // in the contact frame: normal first; the force on geom2
       Vec3 w = Vec3::Zero();
       for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k) w[k] += f[r] * c.frame[3 * r + k];
       normal_sum += f[0];
-      net += obj2 ? w : Vec3(-w);  // the force on the object
+      net += object_second ? w : Vec3(-w);  // the force on the object
     }
   }
-  /// Deepest hand-object or hand-table penetration among MuJoCo's contacts (after mj_forward).
   /// Deepest hand-object penetration among MuJoCo's contacts (the contacts' softness shows here).
   double objectPenetration() const {
     double deepest = 0;
-    for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& c = d->contact[i];
-      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
-      if ((b1 == object && body_link[b2] >= 0) || (b2 == object && body_link[b1] >= 0)) deepest = std::max(deepest, -c.dist);
-    }
+    for (int i = 0; i < d->ncon; ++i)
+      if (handLinkOnObject(d->contact[i]) >= 0) deepest = std::max(deepest, -d->contact[i].dist);
     return deepest;
   }
+  /// Deepest hand-object or hand-table penetration among MuJoCo's contacts (after mj_forward).
   double contactPenetration() const {
     double deepest = 0;
     for (int i = 0; i < d->ncon; ++i) {
