@@ -38,6 +38,13 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
+double percentile(std::vector<double> v, double f) {  // nearest rank
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = static_cast<std::size_t>(std::ceil(f * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, i > 0 ? i - 1 : 0)];
+}
+
 struct BenchArgs {
   std::string preset = "one-view", object, model;
   bool json = false, sweep = false;
@@ -59,8 +66,10 @@ nlohmann::json referenceCheck(const Planner& planner, const PlanningScene& scene
   objective.evaluateSelectionReference(ref);
   const double tr = since(t);
   double max_rel = 0.0, max_abs = 0.0;
+  std::vector<double> abs_diff;  // its median and 95th percentile tell an approximation's typical error
   for (std::size_t i = 0; i < fast.size(); ++i) {
     const double a = fast[i].log_normalised, b = ref[i].log_normalised;
+    abs_diff.push_back(std::abs(a - b));
     max_abs = std::max(max_abs, std::abs(a - b));
     max_rel = std::max(max_rel, std::abs(a - b) / std::max(1.0, std::abs(b)));
   }
@@ -78,6 +87,8 @@ nlohmann::json referenceCheck(const Planner& planner, const PlanningScene& scene
           {"reference_us_per_eval", 1e6 * tr / static_cast<double>(m)},
           {"speed_ratio", tr / std::max(1e-12, tf)},
           {"max_abs_diff", max_abs},
+          {"median_abs_diff", median(abs_diff)},
+          {"p95_abs_diff", percentile(abs_diff, 0.95)},
           {"max_rel_diff", max_rel},
           {"same_top10", rank(fast) == rank(ref)}};
 }
@@ -154,6 +165,7 @@ void setupBench(CLI::App& root) {
       return;
     }
     std::vector<double> tq, to, tt, eps;
+    std::vector<Grasp> top10;  // the first run's ten best, re-evaluated by the reference below
     std::size_t evals = 0, collision_evals = 0;
     for (int run = 0; run < a->runs; ++run) {
       const PlanResult res = planner.plan(model, features, a->seed);
@@ -170,7 +182,10 @@ void setupBench(CLI::App& root) {
       if (run == 0 && !res.grasps.empty()) out["best_log_normalised"] = res.grasps.front().grasp.log_normalised;
       if (run == 0) {
         std::vector<double> top;
-        for (std::size_t i = 0; i < std::min<std::size_t>(10, res.grasps.size()); ++i) top.push_back(res.grasps[i].grasp.log_normalised);
+        for (std::size_t i = 0; i < std::min<std::size_t>(10, res.grasps.size()); ++i) {
+          top.push_back(res.grasps[i].grasp.log_normalised);
+          top10.push_back(res.grasps[i].grasp);
+        }
         out["median_top10_log_normalised"] = median(top);
       }
     }
@@ -185,6 +200,15 @@ void setupBench(CLI::App& root) {
     out["peak_memory_mib"] = peakMiB();
     const PlanningScene scene = planner.buildScene(model, features, a->seed);
     out["reference"] = referenceCheck(planner, scene, a->reference_sample, a->seed ^ 0x2545F4914F6CDD1DULL);
+    {
+      // The plan's ten best by the exact reference: what an approximate evaluator (a contact
+      // expert's max_leaves) costs in quality, on the grasps that matter.
+      const Objective objective(scene, planner.experts(), planner.options().objective);
+      objective.evaluateSelectionReference(top10);
+      std::vector<double> v;
+      for (const Grasp& g : top10) v.push_back(g.log_normalised);
+      out["median_top10_log_normalised_reference"] = median(v);
+    }
     if (a->json) {
       std::printf("%s\n", out.dump(2).c_str());
       return;
@@ -196,11 +220,16 @@ void setupBench(CLI::App& root) {
                 median(tt));
     std::printf("evaluations       %zu (%.0f per second); collision expert at selection steps: %zu\n", evals, median(eps),
                 collision_evals);
+    std::printf("top-10 median     %.3f (Eq. 26; by the reference evaluator %.3f)\n",
+                out.value("median_top10_log_normalised", 0.0), out["median_top10_log_normalised_reference"].get<double>());
     std::printf("peak memory       %.0f MiB\n", peakMiB());
     std::printf("reference check   %zu candidates: fast %.2f us, reference %.2f us per evaluation (x%.1f), max rel diff %.3g, same top-10: %s\n",
                 ref["candidates"].get<std::size_t>(), ref["fast_us_per_eval"].get<double>(),
                 ref["reference_us_per_eval"].get<double>(), ref["speed_ratio"].get<double>(),
                 ref["max_rel_diff"].get<double>(), ref["same_top10"].get<bool>() ? "yes" : "NO");
+    std::printf("                  absolute diff median %.3g, 95th percentile %.3g, max %.3g\n",
+                ref["median_abs_diff"].get<double>(), ref["p95_abs_diff"].get<double>(),
+                ref["max_abs_diff"].get<double>());
   });
 }
 POEGRASP_COMMAND(setupBench);

@@ -107,6 +107,31 @@ void queryDensityReal(benchmark::State& st, bool reference) {
   for (const auto& q : r.densities) sp += q.sigmaP();
   st.counters["sigma_p_mm"] = 1e3 * sp / static_cast<double>(r.densities.size());
 }
+// The bounded (approximate) search on the same densities and poses, at a budget of range(0)
+// leaves and a cap of range(1) kernels (0: none); its mean and largest absolute error in log Q
+// against the exact search with the same cap, over every pose of every density.
+void queryDensityRealBounded(benchmark::State& st) {
+  const RealDensities& r = realDensities();
+  const int leaves = static_cast<int>(st.range(0)), cap = static_cast<int>(st.range(1));
+  std::size_t i = 0, n = 0;
+  for (auto _ : st) {
+    const std::size_t d = (i / 64) % r.densities.size();
+    benchmark::DoNotOptimize(r.densities[d].logDensityBounded(r.poses[d][i & 63], cap, leaves));
+    ++i, ++n;
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(n));
+  double err = 0.0, worst = 0.0, exact = 0.0, count = 0.0;
+  for (std::size_t d = 0; d < r.densities.size(); ++d)
+    for (const Pose& x : r.poses[d]) {
+      bool e = false;
+      const double v = r.densities[d].logDensityBounded(x, cap, leaves, &e);
+      const double diff = std::abs(v - r.densities[d].logDensity(x, cap));
+      err += diff, worst = std::max(worst, diff), exact += e, count += 1.0;
+    }
+  st.counters["mean_abs_err"] = err / count;
+  st.counters["max_abs_err"] = worst;
+  st.counters["exact_share"] = exact / count;
+}
 ConfigurationModel configModel() {
   Rng rng(5);
   Eigen::VectorXd a(20), b(20);
@@ -167,6 +192,7 @@ BENCHMARK_CAPTURE(queryDensity, index_cap20, false)
     ->Args({500, 8, 20})->Args({2000, 8, 20})->Args({5000, 8, 20})->Args({20000, 8, 20});
 BENCHMARK_CAPTURE(queryDensityReal, index, false);
 BENCHMARK_CAPTURE(queryDensityReal, brute_force, true);
+BENCHMARK(queryDensityRealBounded)->Args({4, 0})->Args({8, 0})->Args({16, 0})->Args({32, 0})->Args({8, 10})->Args({16, 10});
 BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);

@@ -12,13 +12,14 @@ namespace poegrasp::experts {
 void ContactExpertOptions::validate() const {
   if (max_neighbours < 0 || max_neighbours > QueryDensity::kMaxNeighbours)
     throw InputError("contact expert 'max_neighbours': must be in [0, " + std::to_string(QueryDensity::kMaxNeighbours) + "]");
+  if (max_leaves < 0) throw InputError("contact expert 'max_leaves': must be >= 0 (0: exact search)");
 }
 
 namespace {
 
 class PreparedContact : public PreparedExpert {
  public:
-  PreparedContact(const PlanningScene& scene, ContactExpertOptions o) : scene_(scene), cap_(o.max_neighbours) {
+  PreparedContact(const PlanningScene& scene, ContactExpertOptions o) : scene_(scene), cap_(o.max_neighbours), leaves_(o.max_leaves) {
     for (const auto& type : scene.densities) {
       double mx = 0.0;
       for (const auto& q : type) mx = std::max(mx, q.rawWeightSum());
@@ -66,7 +67,9 @@ class PreparedContact : public PreparedExpert {
       for (std::size_t k = 0; k < b.size; ++k) {
         if (out[k] == ninf) continue;  // below its floor (never -inf otherwise: log Q_i is finite)
         const Pose& p = b.link_poses[k * links_ + link];
-        out[k] += off[i] + (reference ? dens[i].logDensityReference(p, cap_) : dens[i].logDensity(p, cap_));
+        out[k] += off[i] + (reference    ? dens[i].logDensityReference(p, cap_)
+                            : leaves_ > 0 ? dens[i].logDensityBounded(p, cap_, leaves_)
+                                          : dens[i].logDensity(p, cap_));
         if (i + 1 < dens.size() && below(k, i + 1)) out[k] = ninf;
       }
     }
@@ -75,6 +78,7 @@ class PreparedContact : public PreparedExpert {
   std::vector<std::vector<double>> offsets_, rest_;
   std::size_t links_ = 0;
   int cap_ = 0;
+  int leaves_ = 0;
 };
 
 }  // namespace

@@ -13,6 +13,11 @@ struct ContactExpertOptions {
   /// paper's suggestion for speed (Sec. 4.2, 8.1) and the original code's k-d radius search with
   /// at most 100 results; 0 sums every kernel within the cut-off (Eq. 21 as written). [0, 1000]
   int max_neighbours = 0;
+  /// Approximate search: visit at most this many leaves of each density's tree, nearest bound
+  /// first (QueryDensity::logDensityBounded), so the cost per link grows with log K_Q; with a cap,
+  /// the k nearest of the kernels found are summed. 0: the exact search (default). The reference
+  /// evaluator stays exact, so `poegrasp bench` reports the approximation's largest difference.
+  int max_leaves = 0;
   void validate() const;
 };
 

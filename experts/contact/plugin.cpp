@@ -9,12 +9,15 @@ poegrasp::ParamSchema schema() {
       .withDoc("scale each query density by its raw weight sum relative to the type's largest (the original's option)");
   s.addInt("max_neighbours", 0).range(0, 1000)
       .withDoc("sum only the k nearest kernels within the cut-off (the paper's speed-up, the original's k = 100); 0: all");
+  s.addInt("max_leaves", 0).range(0, 1000000)
+      .withDoc("approximate search: visit at most this many tree leaves per link, nearest bound first; 0: exact");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
   poegrasp::experts::ContactExpertOptions o;
   o.weight_by_match = p.getBool("weight_by_match");
   o.max_neighbours = static_cast<int>(p.getInt("max_neighbours"));
+  o.max_leaves = static_cast<int>(p.getInt("max_leaves"));
   return std::make_shared<poegrasp::experts::ContactExpert>(o);
 }
 }  // namespace

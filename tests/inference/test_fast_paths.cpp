@@ -122,6 +122,44 @@ TEST(QueryDensityFast, CappedMatchesCappedReference) {
   EXPECT_GT(bound, 50);  // the cap really binds on near-kernel poses
 }
 
+// The bounded (approximate) search: whenever it reports that it finished within its leaf budget,
+// its value is the exact one (capped or not); it never exceeds the uncapped density (it sums a
+// subset of the kernels within the cut-off); a budget of every leaf is always exact; and the
+// approximation error falls as the budget grows.
+TEST(QueryDensityFast, BoundedSearchIsExactWhenItSaysSoAndNeverAbove) {
+  const QueryDensity d = randomDensity(20000, 0.008, 200.0, 23, 12.0);
+  Rng rng(29);
+  int exact_small = 0, total_small = 0;
+  double err[3] = {0, 0, 0};
+  const int budgets[3] = {2, 8, 32};
+  for (int i = 0; i < 300; ++i) {
+    const Pose s = testPose(d, rng, i);
+    const double all = d.logDensityReference(s);
+    for (int k : {0, 10, 100}) {
+      const double ref = d.logDensityReference(s, k);
+      for (int b = 0; b < 3; ++b) {
+        bool exact = false;
+        const double v = d.logDensityBounded(s, k, budgets[b], &exact);
+        if (exact) expectClose(v, ref, 1e-12);
+        EXPECT_LE(v, all + 1e-12);
+        EXPECT_GE(v, d.floorLog());
+        if (k == 10) err[b] += std::abs(v - ref);
+        if (b == 2) exact_small += exact, ++total_small;
+      }
+      bool exact = false;
+      expectClose(d.logDensityBounded(s, k, 1000000, &exact), ref, 1e-12);
+      EXPECT_TRUE(exact);
+    }
+  }
+  EXPECT_GT(exact_small, 0);            // some searches end within 32 leaves ...
+  EXPECT_LT(exact_small, total_small);  // ... not all
+  std::printf("exact within 32 leaves: %d of %d; mean |error| (k = 10) at 2 / 8 / 32 leaves: %.3g %.3g %.3g\n",
+              exact_small, total_small, err[0] / 300, err[1] / 300, err[2] / 300);
+  EXPECT_GT(err[0], err[1]);
+  EXPECT_GE(err[1], err[2]);
+  EXPECT_THROW(d.logDensityBounded(Pose(), 0, 0), InputError);
+}
+
 TEST(QueryDensityFast, FarPoseGetsTheFloor) {
   const QueryDensity d = randomDensity(500, 0.005, 200.0, 3);
   const Pose far(Vec3(1.0, 1.0, 1.0), Quat::Identity());
@@ -280,6 +318,39 @@ TEST(ObjectiveFast, CappedContactExpertMatchesReference) {
   EXPECT_EQ(top10(fast), top10(ref));
   co.max_neighbours = QueryDensity::kMaxNeighbours + 1;
   EXPECT_THROW(experts::ContactExpert{co}, InputError);
+}
+
+// The contact expert's approximate search (max_leaves): with a budget of every leaf it is the
+// exact expert; with a small one, each candidate's contact term is at most the exact one (a
+// subset of the kernels, no cap) and the reference evaluator stays exact.
+TEST(ObjectiveFast, BoundedContactExpertIsExactWithAFullBudgetAndNeverAbove) {
+  const Fixture& f = fixture();
+  auto values = [&](int leaves, bool reference) {
+    experts::ContactExpertOptions co;
+    co.max_leaves = leaves;
+    const std::vector<std::shared_ptr<const Expert>> ex{std::make_shared<experts::ContactExpert>(co)};
+    const Planner planner(f.hand, ex, {}, f.options);
+    const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+    const Objective objective(scene, ex, f.options.objective);
+    std::vector<Grasp> g = planner.seedGrasps(scene, 300, 4);
+    reference ? objective.evaluateSelectionReference(g) : objective.evaluateSelection(g);
+    std::vector<double> v;
+    for (const Grasp& x : g) v.push_back(x.log_contact);
+    return v;
+  };
+  const std::vector<double> exact = values(0, true), full = values(1000000, false), small = values(2, false),
+                            small_ref = values(2, true);
+  int below = 0;
+  for (std::size_t i = 0; i < exact.size(); ++i) {
+    expectClose(full[i], exact[i], 1e-10);
+    EXPECT_LE(small[i], exact[i] + 1e-9 * std::max(1.0, std::abs(exact[i])));
+    EXPECT_EQ(small_ref[i], exact[i]);
+    below += small[i] < exact[i] - 1e-6;
+  }
+  EXPECT_GT(below, 0);  // a 2-leaf budget does lose kernels on some candidates
+  experts::ContactExpertOptions bad;
+  bad.max_leaves = -1;
+  EXPECT_THROW(experts::ContactExpert{bad}, InputError);
 }
 
 TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {

@@ -345,6 +345,103 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensity(const Pose& pose, int cap) c
   return finish(sum);
 }
 
+// Priority search (FLANN's): descend from the most promising branch to a leaf along the nearer
+// child, queueing every sibling within the threshold by its bound; scan the leaf; resume from the
+// queued branch of smallest bound. After max_leaves leaves the search stops: the leaves left
+// unvisited hold farther kernels by their bounds, though not provably so (a loose bound can hide
+// a near kernel behind a far one), which is the approximation. The candidates and the threshold
+// are kept as in the exact capped search above; without a cap the threshold is the cut-off and
+// the exps of the kernels found are summed in blocks, as in the uncapped search.
+POEGRASP_HOT_CLONES double QueryDensity::logDensityBounded(const Pose& pose, int cap, int max_leaves,
+                                                           bool* exact) const {
+  if (max_leaves < 1) throw InputError("query density: max_leaves must be >= 1");
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  const double s[7] = {pose.p.x(), pose.p.y(), pose.p.z(), pose.q.w(), pose.q.x(), pose.q.y(), pose.q.z()};
+  const Vec3 rel = pose.p - origin_;
+  const double r[7] = {rel.x(), rel.y(), rel.z(), s[3], s[4], s[5], s[6]};
+  const double ax2 = a * rel.squaredNorm();
+  if (exact) *exact = true;
+  const double root_bound = lowerBound(nodes_[0], s, a);
+  if (root_bound > cutoff_ + kSlack) return floor_log_;
+  // The queue of branches; reused by each thread's calls (no allocation once it has grown).
+  thread_local std::vector<StackEntry> heap;
+  heap.clear();
+  const auto later = [](const StackEntry& x, const StackEntry& y) {
+    return x.bound > y.bound || (x.bound == y.bound && x.node > y.node);
+  };
+  heap.push_back({0, root_bound});
+  const std::uint32_t k = cap > 0 ? static_cast<std::uint32_t>(std::min(cap, kMaxNeighbours)) : 0;
+  Neighbour buf[2 * kMaxNeighbours + kLeafSize];
+  std::uint32_t count = 0;
+  constexpr int kBlock = 64;
+  double exponents[kBlock + kLeafSize], tmp[kBlock + kLeafSize];
+  int pending = 0;
+  double sum = 0.0;
+  double tau = cutoff_;
+  const auto by_distance = [this](const Neighbour& x, const Neighbour& y) {
+    return x.d2 < y.d2 || (x.d2 == y.d2 && order_[x.j] < order_[y.j]);
+  };
+  int leaves = 0;
+  while (!heap.empty()) {
+    if (heap.front().bound > tau + kSlack) {  // the nearest branch left is beyond the threshold
+      heap.clear();
+      break;
+    }
+    if (leaves == max_leaves) break;
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const Node* n = &nodes_[static_cast<std::size_t>(heap.back().node)];
+    heap.pop_back();
+    while (n && n->left >= 0) {
+      const Node& l = nodes_[static_cast<std::size_t>(n->left)];
+      const Node& rt = nodes_[static_cast<std::size_t>(n->left) + 1];
+      const double bl = lowerBound(l, s, a), br = lowerBound(rt, s, a);
+      const bool left_near = bl <= br;
+      const StackEntry far{left_near ? n->left + 1 : n->left, left_near ? br : bl};
+      if (far.bound <= tau + kSlack) {
+        heap.push_back(far);
+        std::push_heap(heap.begin(), heap.end(), later);
+      }
+      n = (left_near ? bl : br) <= tau + kSlack ? (left_near ? &l : &rt) : nullptr;
+    }
+    if (!n) continue;
+    ++leaves;
+    const std::uint32_t m = n->end - n->begin;
+    double d2[kLeafSize];
+    leafDistances(*n, r, ax2, d2);
+    if (k == 0) {
+      for (std::uint32_t i = 0; i < m; ++i) {
+        exponents[pending] = lw_[n->begin + i] - d2[i];
+        pending += d2[i] <= cutoff_;
+      }
+      if (pending >= kBlock) {
+        addExps(exponents, pending, tmp, sum);
+        pending = 0;
+      }
+      continue;
+    }
+    for (std::uint32_t i = 0; i < m; ++i) {
+      buf[count] = {d2[i], n->begin + i, 0};
+      count += d2[i] <= tau;
+    }
+    if (count >= 2 * k) {
+      std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
+      count = k;
+      tau = buf[k - 1].d2;
+    }
+  }
+  if (exact) *exact = heap.empty() || heap.front().bound > tau + kSlack;
+  if (k == 0) {
+    addExps(exponents, pending, tmp, sum);
+    return finish(sum);
+  }
+  if (count > k) {
+    std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
+    count = k;
+  }
+  for (std::uint32_t i = 0; i < count; ++i) sum += expNonPositive(lw_[buf[i].j] - buf[i].d2);
+  return finish(sum);
+}
+
 // Brute force over kernels() in their own order, with the direct form of the kernel distance and
 // std::exp; the same cut-off and cap rule. Shares nothing with the fast path but the weights.
 double QueryDensity::logDensityReference(const Pose& pose, int cap) const {

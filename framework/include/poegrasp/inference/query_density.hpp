@@ -67,6 +67,15 @@ class QueryDensity {
   /// the cut-off are summed: the paper's suggestion (Sec. 4.2, 8.1) and the original code's k-d
   /// radius search with at most k results. k in [0, kMaxNeighbours]; 0: no cap.
   double logDensity(const Pose& s, int max_neighbours = 0) const;
+  /// An approximate logDensity(s, max_neighbours) with bounded work: the tree's leaves are
+  /// visited nearest bound first (FLANN's priority search) and the search stops after max_leaves
+  /// leaves, so its cost grows with the tree's depth, log K_Q, instead of with the number of
+  /// leaves whose bounds reach the cut-off. The value sums the kernels found (within the cut-off,
+  /// the k nearest of them with a cap), so it never exceeds the uncapped logDensity(s). Where the
+  /// search ends before the budget, every leaf left is provably beyond the threshold and the value
+  /// is logDensity(s, max_neighbours) up to rounding; *exact (if given) says whether it did.
+  /// max_leaves >= 1.
+  double logDensityBounded(const Pose& s, int max_neighbours, int max_leaves, bool* exact = nullptr) const;
   /// The same quantity by brute force over every kernel (the reference of the fast path), with the
   /// same cap rule.
   double logDensityReference(const Pose& s, int max_neighbours = 0) const;
