@@ -18,6 +18,9 @@ poegrasp::ParamSchema schema() {
   s.addInt("initial_candidates", 50000).range(1, 1e7).withDoc("seed grasps, total over all grasp types (Table 1)");
   s.addString("bandwidth", "silverman").oneOf({"silverman", "fixed"})
       .withDoc("query density position bandwidth: Silverman's rule (Sec. 4.1) or the contact model's sigma_p");
+  s.addDouble("bandwidth_min", 0.002).range(1e-4, 1).withUnit("m")
+      .withDoc("floor of the Silverman bandwidth (equal to bandwidth_max: a fixed bandwidth of that value)");
+  s.addDouble("bandwidth_max", 0.02).range(1e-4, 1).withUnit("m").withDoc("ceiling of the Silverman bandwidth");
   s.addString("normalisation", "paper").oneOf({"paper", "additive"})
       .withDoc("cross-type normalisation: Eq. 26 or the original's additive penalty");
   s.addDouble("additive_p", 1.4).range(0, 10).withDoc("p of the additive normalisation");
@@ -33,6 +36,9 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.query.num_kernels = static_cast<int>(p.getInt("query_kernels"));
   o.query.silverman = p.getString("bandwidth") == "silverman";
   o.query.cutoff = p.getDouble("query_cutoff");
+  o.query.sigma_p_min = p.getDouble("bandwidth_min");
+  o.query.sigma_p_max = p.getDouble("bandwidth_max");
+  if (o.query.sigma_p_max < o.query.sigma_p_min) p.fail("bandwidth_max", "must be >= bandwidth_min");
   o.query.normalised = p.getBool("normalised_densities");
   o.initial_candidates = static_cast<int>(p.getInt("initial_candidates"));
   o.objective.normalisation = p.getString("normalisation") == "paper" ? poegrasp::ObjectiveOptions::Normalisation::Paper

@@ -87,6 +87,10 @@ TEST(Cli, MisspeltConfigKeyNamesTheKey) {
   EXPECT_TRUE(isInputError(runCli({"plan", "--model", fixture().model, "--cloud", fixture().cloud, "--config",
                                    d + "/cfg.yaml", "--out", d + "/g.json"}),
                            {d + "/cfg.yaml:5", "parms"}));
+  // Two keys that are each in range but contradict each other: the error names the key.
+  EXPECT_TRUE(isInputError(runCli(planArgs(d + "/g.json", {"--set", "planner.params.bandwidth_min=0.01", "--set",
+                                                           "planner.params.bandwidth_max=0.005"})),
+                           {"bandwidth_max", "bandwidth_min"}));
 }
 
 TEST(Cli, MissingPluginDirectoryIsNamed) {
