@@ -537,6 +537,36 @@ TEST(ObjectiveFast, SelectTopRefusesAPositiveCollisionTerm) {
 
 // The densities of a plan are built one per worker (Planner::buildScene): each has its own seed,
 // so 1 and 2 threads give the same kernels, weights and bandwidths, bit for bit.
+// The three bandwidth rules: Silverman's, within its clamp; the clamp closed to one value fixes
+// the bandwidth there (bandwidth_min = bandwidth_max); `fixed`, the contact model's own sigma_p.
+TEST(QueryDensityFast, BandwidthRules) {
+  const Fixture& f = fixture();
+  auto sigmas = [&](double lo, double hi, bool silverman) {
+    PlannerOptions o = f.options;
+    o.query.sigma_p_min = lo;
+    o.query.sigma_p_max = hi;
+    o.query.silverman = silverman;
+    const PlanningScene sc = Planner(f.hand, f.experts, {}, o).buildScene(f.model, f.features, 3);
+    std::vector<double> v;
+    for (const auto& type : sc.densities)
+      for (const auto& q : type) v.push_back(q.sigmaP());
+    return v;
+  };
+  const std::vector<double> free = sigmas(1e-4, 1.0, true), clamped = sigmas(0.002, 0.02, true),
+                            pinned = sigmas(0.0035, 0.0035, true), fixed = sigmas(0.0035, 0.0035, false);
+  ASSERT_FALSE(free.empty());
+  std::size_t k = 0;
+  for (std::size_t t = 0; t < f.model->types.size(); ++t)
+    for (const auto& contact : f.model->types[t].contacts) {
+      EXPECT_EQ(clamped[k], std::clamp(free[k], 0.002, 0.02));
+      EXPECT_GT(free[k], 0.002);  // Silverman's rule on an object-sized spread: millimetres
+      EXPECT_EQ(pinned[k], 0.0035);
+      EXPECT_EQ(fixed[k], contact.bandwidth().sigma_p);  // the clamp does not apply to `fixed`
+      ++k;
+    }
+  EXPECT_EQ(k, free.size());
+}
+
 TEST(QueryDensityFast, SceneIdenticalWithOneAndTwoThreads) {
   const Fixture& f = fixture();
   PlannerOptions o1 = f.options, o2 = f.options;
