@@ -1,7 +1,8 @@
 # seven-views-tuned-p2.yaml with the query densities' position bandwidth fixed at the contact model's
 # 5 mm (`bandwidth: fixed`, the original code's choice) instead of Silverman's rule (8.3 mm on
-# average on the 1-view mug). Chosen by the 1-view runs of docs/results.md, session 7: 19/60
-# first choices lift against 16/60 with Silverman's bandwidth, and plans take 25 % less time.
+# average on the 1-view mug), as one-view-tuned-p2-bw5.yaml. With 7 views (docs/results.md,
+# session 7) the first choice does not change (16/60 with either bandwidth), the best grasp of
+# the second type does (1st or 2nd choice 25/60 against 20/60), and plans take half the time.
 poegrasp_config: 1
 components:
   hand:
