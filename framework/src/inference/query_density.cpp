@@ -254,6 +254,65 @@ struct Neighbour {  // trivially constructible: the cap's heap lives uninitialis
   std::uint32_t rank;  // kernels() index, the tie-break of both
 };
 bool nearer(const Neighbour& x, const Neighbour& y) { return x.d2 < y.d2 || (x.d2 == y.d2 && x.rank < y.rank); }
+
+// What a search does with each leaf it scans, shared by the exact search and the bounded one.
+// Every term within the cut-off, summed: the leaf's exponents are compacted branch-free (every
+// one is written, the count advances only within the cut-off: a branch here is mispredicted
+// about half the time) and their exps added in blocks of at least 64.
+struct AllWithin {
+  static constexpr int kBlock = 64;
+  double exponents[kBlock + kLeafSize], tmp[kBlock + kLeafSize];
+  int pending = 0;
+  double sum = 0.0;
+  [[gnu::always_inline]] inline void add(const double* lw, const double* d2, std::uint32_t m, double cutoff) {
+    for (std::uint32_t i = 0; i < m; ++i) {
+      exponents[pending] = lw[i] - d2[i];
+      pending += d2[i] <= cutoff;
+    }
+    if (pending >= kBlock) {
+      addExps(exponents, pending, tmp, sum);
+      pending = 0;
+    }
+  }
+  [[gnu::always_inline]] inline double total() {
+    addExps(exponents, pending, tmp, sum);
+    pending = 0;
+    return sum;
+  }
+};
+// The k nearest within the threshold tau (the cut-off at first): candidates are collected
+// branch-free; whenever 2k have piled up, nth_element keeps the k nearest and tau drops to the
+// k-th distance (ties stay in: they are settled by index at the end), so the search can skip
+// nodes farther than that. Amortised O(1) per candidate, against O(log k) and a mispredicted
+// branch for a heap. Indices are tree positions; `less` orders by distance, then kernel index.
+template <class Less>
+struct NearestK {
+  Neighbour buf[2 * QueryDensity::kMaxNeighbours + kLeafSize];  // uninitialised: written before read
+  std::uint32_t count = 0, k;
+  double tau;
+  Less less;
+  NearestK(std::uint32_t k_, double cutoff, Less l) : k(k_), tau(cutoff), less(l) {}
+  [[gnu::always_inline]] inline void add(const double* d2, std::uint32_t begin, std::uint32_t m) {
+    for (std::uint32_t i = 0; i < m; ++i) {
+      buf[count] = {d2[i], begin + i, 0};
+      count += d2[i] <= tau;
+    }
+    if (count >= 2 * k) {
+      std::nth_element(buf, buf + (k - 1), buf + count, less);
+      count = k;
+      tau = buf[k - 1].d2;
+    }
+  }
+  [[gnu::always_inline]] inline double total(const double* lw) {
+    if (count > k) {
+      std::nth_element(buf, buf + (k - 1), buf + count, less);
+      count = k;
+    }
+    double sum = 0.0;
+    for (std::uint32_t i = 0; i < count; ++i) sum += expNonPositive(lw[buf[i].j] - buf[i].d2);
+    return sum;
+  }
+};
 }  // namespace
 
 // log Q(s) over the kernels with d2 <= cutoff (and, with a cap, the k nearest of them). Depth
@@ -276,73 +335,38 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensity(const Pose& pose, int cap) c
   if (root_bound > cutoff_ + kSlack) return floor_log_;
   stack[top++] = {0, root_bound};
   if (cap <= 0) {
-    constexpr int kBlock = 64;
-    double exponents[kBlock + kLeafSize], tmp[kBlock + kLeafSize];
-    int pending = 0;
-    double sum = 0.0;
+    AllWithin acc;
     const double limit = cutoff_ + kSlack;
     while (top > 0) {
       const Node& n = nodes_[static_cast<std::size_t>(stack[--top].node)];
       if (n.left < 0) {
-        // The distances (a loop the compiler vectorises), then a branch-free compaction: every
-        // exponent is written, the count advances only within the cut-off (a branch here is
-        // mispredicted about half the time).
-        const std::uint32_t m = n.end - n.begin;
         double d2[kLeafSize];
         leafDistances(n, r, ax2, d2);
-        for (std::uint32_t i = 0; i < m; ++i) {
-          exponents[pending] = lw_[n.begin + i] - d2[i];
-          pending += d2[i] <= cutoff_;
-        }
-        if (pending >= kBlock) {
-          addExps(exponents, pending, tmp, sum);
-          pending = 0;
-        }
+        acc.add(&lw_[n.begin], d2, n.end - n.begin, cutoff_);
         continue;
       }
       pushChildren(n, s, a, limit, stack, top);
     }
-    addExps(exponents, pending, tmp, sum);
-    return finish(sum);
+    return finish(acc.total());
   }
-  // Capped: the candidates within the threshold are collected branch-free; whenever 2k have
-  // piled up, nth_element keeps the k nearest and the threshold drops to the k-th distance (ties
-  // stay in: they are settled by index at the end), so nodes farther than that are skipped.
-  // Amortised O(1) per candidate, against O(log k) and a mispredicted branch for a heap.
-  const std::uint32_t k = static_cast<std::uint32_t>(std::min(cap, kMaxNeighbours));
-  Neighbour buf[2 * kMaxNeighbours + kLeafSize];
-  std::uint32_t count = 0;
-  double tau = cutoff_;
+  // Capped: the threshold shrinks to the k-th nearest distance found so far (NearestK).
   const auto by_distance = [this](const Neighbour& x, const Neighbour& y) {
     return x.d2 < y.d2 || (x.d2 == y.d2 && order_[x.j] < order_[y.j]);
   };
+  NearestK<decltype(by_distance)> near(static_cast<std::uint32_t>(std::min(cap, kMaxNeighbours)), cutoff_, by_distance);
   while (top > 0) {
     const StackEntry en = stack[--top];
-    if (en.bound > tau + kSlack) continue;  // tau may have dropped since the push
+    if (en.bound > near.tau + kSlack) continue;  // tau may have dropped since the push
     const Node& n = nodes_[static_cast<std::size_t>(en.node)];
     if (n.left < 0) {
       double d2[kLeafSize];
       leafDistances(n, r, ax2, d2);
-      for (std::uint32_t i = 0; i < n.end - n.begin; ++i) {
-        buf[count] = {d2[i], n.begin + i, 0};
-        count += d2[i] <= tau;
-      }
-      if (count >= 2 * k) {
-        std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
-        count = k;
-        tau = buf[k - 1].d2;
-      }
+      near.add(d2, n.begin, n.end - n.begin);
       continue;
     }
-    pushChildren(n, s, a, tau + kSlack, stack, top);
+    pushChildren(n, s, a, near.tau + kSlack, stack, top);
   }
-  if (count > k) {
-    std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
-    count = k;
-  }
-  double sum = 0.0;
-  for (std::uint32_t i = 0; i < count; ++i) sum += expNonPositive(lw_[buf[i].j] - buf[i].d2);
-  return finish(sum);
+  return finish(near.total(lw_.data()));
 }
 
 // Priority search (FLANN's): descend from the most promising branch to a leaf along the nearer
@@ -370,20 +394,17 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensityBounded(const Pose& pose, int
     return x.bound > y.bound || (x.bound == y.bound && x.node > y.node);
   };
   heap.push_back({0, root_bound});
-  const std::uint32_t k = cap > 0 ? static_cast<std::uint32_t>(std::min(cap, kMaxNeighbours)) : 0;
-  Neighbour buf[2 * kMaxNeighbours + kLeafSize];
-  std::uint32_t count = 0;
-  constexpr int kBlock = 64;
-  double exponents[kBlock + kLeafSize], tmp[kBlock + kLeafSize];
-  int pending = 0;
-  double sum = 0.0;
-  double tau = cutoff_;
   const auto by_distance = [this](const Neighbour& x, const Neighbour& y) {
     return x.d2 < y.d2 || (x.d2 == y.d2 && order_[x.j] < order_[y.j]);
   };
+  // Only one of the two is used; both are plain stack arrays (nothing is initialised).
+  AllWithin all;
+  NearestK<decltype(by_distance)> near(cap > 0 ? static_cast<std::uint32_t>(std::min(cap, kMaxNeighbours)) : 1,
+                                       cutoff_, by_distance);
+  const bool capped = cap > 0;
   int leaves = 0;
   while (!heap.empty()) {
-    if (heap.front().bound > tau + kSlack) {  // the nearest branch left is beyond the threshold
+    if (heap.front().bound > near.tau + kSlack) {  // the nearest branch left is beyond the threshold
       heap.clear();
       break;
     }
@@ -397,49 +418,21 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensityBounded(const Pose& pose, int
       const double bl = lowerBound(l, s, a), br = lowerBound(rt, s, a);
       const bool left_near = bl <= br;
       const StackEntry far{left_near ? n->left + 1 : n->left, left_near ? br : bl};
-      if (far.bound <= tau + kSlack) {
+      if (far.bound <= near.tau + kSlack) {
         heap.push_back(far);
         std::push_heap(heap.begin(), heap.end(), later);
       }
-      n = (left_near ? bl : br) <= tau + kSlack ? (left_near ? &l : &rt) : nullptr;
+      n = (left_near ? bl : br) <= near.tau + kSlack ? (left_near ? &l : &rt) : nullptr;
     }
     if (!n) continue;
     ++leaves;
-    const std::uint32_t m = n->end - n->begin;
     double d2[kLeafSize];
     leafDistances(*n, r, ax2, d2);
-    if (k == 0) {
-      for (std::uint32_t i = 0; i < m; ++i) {
-        exponents[pending] = lw_[n->begin + i] - d2[i];
-        pending += d2[i] <= cutoff_;
-      }
-      if (pending >= kBlock) {
-        addExps(exponents, pending, tmp, sum);
-        pending = 0;
-      }
-      continue;
-    }
-    for (std::uint32_t i = 0; i < m; ++i) {
-      buf[count] = {d2[i], n->begin + i, 0};
-      count += d2[i] <= tau;
-    }
-    if (count >= 2 * k) {
-      std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
-      count = k;
-      tau = buf[k - 1].d2;
-    }
+    if (capped) near.add(d2, n->begin, n->end - n->begin);
+    else all.add(&lw_[n->begin], d2, n->end - n->begin, cutoff_);
   }
-  if (exact) *exact = heap.empty() || heap.front().bound > tau + kSlack;
-  if (k == 0) {
-    addExps(exponents, pending, tmp, sum);
-    return finish(sum);
-  }
-  if (count > k) {
-    std::nth_element(buf, buf + (k - 1), buf + count, by_distance);
-    count = k;
-  }
-  for (std::uint32_t i = 0; i < count; ++i) sum += expNonPositive(lw_[buf[i].j] - buf[i].d2);
-  return finish(sum);
+  if (exact) *exact = heap.empty() || heap.front().bound > near.tau + kSlack;
+  return finish(capped ? near.total(lw_.data()) : all.total());
 }
 
 // Brute force over kernels() in their own order, with the direct form of the kernel distance and
