@@ -21,6 +21,7 @@
 #include "poegrasp/inference/plan_session.hpp"
 #include "poegrasp/learning/grasp_model.hpp"
 #include "poegrasp/learning/learner.hpp"
+#include "poegrasp/math/statistics.hpp"
 #include "poegrasp/objects/object_model.hpp"
 
 namespace poegrasp::app {
@@ -33,18 +34,6 @@ double peakMiB() {
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is KiB on Linux
 }
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
-
-double percentile(std::vector<double> v, double f) {  // nearest rank
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = static_cast<std::size_t>(std::ceil(f * static_cast<double>(v.size())));
-  return v[std::min(v.size() - 1, i > 0 ? i - 1 : 0)];
-}
-
 struct BenchArgs {
   std::string preset = "one-view", object, model;
   bool json = false, sweep = false;
@@ -88,7 +77,7 @@ nlohmann::json referenceCheck(const Planner& planner, const PlanningScene& scene
           {"speed_ratio", tr / std::max(1e-12, tf)},
           {"max_abs_diff", max_abs},
           {"median_abs_diff", median(abs_diff)},
-          {"p95_abs_diff", percentile(abs_diff, 0.95)},
+          {"p95_abs_diff", nearestRankPercentile(abs_diff, 0.95)},
           {"max_rel_diff", max_rel},
           {"same_top10", rank(fast) == rank(ref)}};
 }

@@ -10,6 +10,7 @@
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/io.hpp"
+#include "poegrasp/math/statistics.hpp"
 #include "poegrasp/mesh/triangle_mesh.hpp"
 
 namespace poegrasp::eval {
@@ -249,10 +250,8 @@ namespace {
 TimeStats timeStats(std::vector<double> v) {
   TimeStats t;
   if (v.empty()) return t;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  t.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  t.max = v.back();
+  t.median = median(v);
+  t.max = *std::max_element(v.begin(), v.end());
   return t;
 }
 
@@ -295,10 +294,7 @@ ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::stri
     double sum = 0;
     for (double p : pen) sum += p;
     s.penetration_mean_mm = sum / pen.size();
-    std::sort(pen.begin(), pen.end());
-    // Nearest rank: the smallest value with at least 95 % of the values at or below it.
-    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * pen.size()));
-    s.penetration_p95_mm = pen[std::max<std::size_t>(rank, 1) - 1];
+    s.penetration_p95_mm = nearestRankPercentile(pen, 0.95);
   }
   s.query = timeStats(tq);
   s.optimisation = timeStats(to);
