@@ -293,6 +293,31 @@ TEST(ObjectiveFast, FastExpertsMatchReferencesOnRealCandidates) {
   }
 }
 
+// The table test visits a link's vertices only when its bounding sphere reaches below the
+// table: the same verdict as every vertex of every link, on real candidates moved down through
+// the table in 1 mm steps (so that every link crosses the limit somewhere).
+TEST(ObjectiveFast, TableTestEqualsEveryVertex) {
+  const Fixture& f = fixture();
+  const Planner planner(f.hand, f.experts, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  const Objective objective(scene, f.experts, f.options.objective);
+  const std::vector<Grasp> seeds = planner.seedGrasps(scene, 40, 6);
+  std::vector<Pose> poses;
+  int hits = 0, misses = 0;
+  for (const Grasp& g0 : seeds) {
+    for (int dz = 0; dz <= 250; ++dz) {
+      Grasp g = g0;
+      g.wrist.p.z() -= 0.001 * dz;
+      f.hand->forwardKinematics(g.wrist, g.joints, poses);
+      const bool ref = objective.collidesWithTableReference(poses.data());
+      ASSERT_EQ(objective.collidesWithTable(poses.data()), ref) << "dz " << dz << " mm";
+      (ref ? hits : misses) += 1;
+    }
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 100);
+}
+
 // The same with the contact expert's neighbour cap: fast and reference apply one rule, so the
 // values agree and the top-10 ranking is the same.
 TEST(ObjectiveFast, CappedContactExpertMatchesReference) {

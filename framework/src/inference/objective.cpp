@@ -10,6 +10,8 @@
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/parallel.hpp"
 
+#include <Eigen/Geometry>
+
 namespace poegrasp {
 
 int PlanningScene::maxDensities() const {
@@ -35,6 +37,21 @@ Objective::Objective(const PlanningScene& scene, std::vector<std::shared_ptr<con
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t e = 0; e < prepared_.size(); ++e)
       if (prepared_[e]->prunes() == (pass == 1)) order_.push_back(e);
+  const HandDescription& d = scene.hand->description();
+  spheres_.resize(static_cast<std::size_t>(d.numLinks()));
+  for (int l = 0; l < d.numLinks(); ++l) {
+    Eigen::AlignedBox3d box;
+    for (const auto& piece : d.links[static_cast<std::size_t>(l)].collision)
+      for (const Vec3& v : piece.vertices) box.extend(v);
+    if (box.isEmpty()) continue;
+    LinkSphere& s = spheres_[static_cast<std::size_t>(l)];
+    s.centre = box.center();
+    double r = 0.0;
+    for (const auto& piece : d.links[static_cast<std::size_t>(l)].collision)
+      for (const Vec3& v : piece.vertices) r = std::max(r, (v - s.centre).norm());
+    // Outward rounding margin (1 um): a vertex exactly at the limit must still be visited.
+    s.radius = r + 1e-6;
+  }
   for (const auto& p : prepared_) {
     std::vector<double> ub;
     for (std::size_t t = 0; t < scene.densities.size(); ++t) ub.push_back(p->upperBound(static_cast<int>(t)));
@@ -54,6 +71,19 @@ void Objective::parallelFor(std::size_t n, const std::function<void(std::size_t,
 }
 
 bool Objective::collidesWithTable(const Pose* link_poses) const {
+  const HandDescription& d = scene_.hand->description();
+  const double limit = scene_.table_height - options_.table_margin;
+  for (int l = 0; l < d.numLinks(); ++l) {
+    const LinkSphere& s = spheres_[static_cast<std::size_t>(l)];
+    if (s.radius < 0 || link_poses[static_cast<std::size_t>(l)].transform(s.centre).z() - s.radius >= limit) continue;
+    for (const auto& piece : d.links[static_cast<std::size_t>(l)].collision)
+      for (const Vec3& v : piece.vertices)
+        if (link_poses[static_cast<std::size_t>(l)].transform(v).z() < limit) return true;
+  }
+  return false;
+}
+
+bool Objective::collidesWithTableReference(const Pose* link_poses) const {
   const HandDescription& d = scene_.hand->description();
   const double limit = scene_.table_height - options_.table_margin;
   for (int l = 0; l < d.numLinks(); ++l) {

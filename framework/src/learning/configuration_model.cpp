@@ -5,9 +5,19 @@
 #include <limits>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/simd.hpp"
+#include "poegrasp/math/fast_exp.hpp"
 #include "poegrasp/math/kernels.hpp"
 
 namespace poegrasp {
+
+namespace {
+// Kernels per leaf of the ball tree. Evenly spaced leaves cost O(1) a kernel, so a leaf can be
+// long; a long leaf prunes less. configuration/ball_tree (bench/micro) took 1.6 us with leaves
+// of 8 and a distance and an exp per kernel; with the recurrence and the vectorised exps, 0.79,
+// 0.70 and 0.70 us with leaves of 16, 32 and 64 (docs/performance.md, "Update 8").
+constexpr std::uint32_t kLeaf = 32;
+}  // namespace
 
 void ConfigurationModelOptions::validate() const {
   auto bad = [](const char* f, const std::string& why) { throw InputError(std::string("configuration model option '") + f + "': " + why); };
@@ -47,6 +57,7 @@ void ConfigurationModel::buildIndex() {
   log_norm_ = -static_cast<double>(d) * (std::log(sigma_) + 0.5 * std::log(2.0 * M_PI));
   balls_.clear();
   centres_.clear();
+  deltas_.clear();
   if (n > 0) buildBall(0, static_cast<std::uint32_t>(n));
 }
 
@@ -80,6 +91,26 @@ int ConfigurationModel::buildBall(std::uint32_t begin, std::uint32_t end) {
     const std::uint32_t mid = begin + (end - begin) / 2;
     b.left = buildBall(begin, mid);
     b.right = buildBall(mid, end);
+  } else if (end - begin >= 3) {
+    // Evenly spaced on a line to within 1e-12 rad a joint? Replacing the kernels by that line
+    // moves a squared distance by at most 2 |q - k| sqrt(D) 1e-12, below 1e-8 in a term that is
+    // not pruned (|q - k| < 0.2 rad at sigma = pi/200): far inside logDensity's 1e-7.
+    const std::uint32_t m = end - begin;
+    std::vector<double> delta(d);
+    for (std::size_t i = 0; i < d; ++i) delta[i] = (flat_[(end - 1) * d + i] - flat_[begin * d + i]) / (m - 1);
+    bool affine = true;
+    for (std::uint32_t j = 1; affine && j + 1 < m; ++j)
+      for (std::size_t i = 0; i < d; ++i)
+        if (std::abs(flat_[(begin + j) * d + i] - (flat_[begin * d + i] + j * delta[i])) > 1e-12) {
+          affine = false;
+          break;
+        }
+    if (affine) {
+      b.delta = static_cast<std::uint32_t>(deltas_.size());
+      b.delta2 = 0.0;
+      for (double x : delta) b.delta2 += x * x;
+      deltas_.insert(deltas_.end(), delta.begin(), delta.end());
+    }
   }
   balls_[static_cast<std::size_t>(id)] = b;
   return id;
@@ -90,7 +121,8 @@ double ConfigurationModel::logDensity(const Eigen::VectorXd& q) const {
   return logDensity(q.data());
 }
 
-double ConfigurationModel::logDensity(const double* q) const {
+// Compiled for AVX2 and AVX-512 as well (core/simd.hpp), with the same values.
+POEGRASP_HOT_CLONES double ConfigurationModel::logDensity(const double* q) const {
   if (balls_.empty()) return -std::numeric_limits<double>::infinity();
   const std::size_t d = static_cast<std::size_t>(dimension());
   // Branch and bound: best = the largest term seen; sum = sum of exp(term - best).
@@ -114,18 +146,44 @@ double ConfigurationModel::logDensity(const double* q) const {
     if (it.bound < best - kPruneLog) continue;
     const Ball& b = balls_[static_cast<std::size_t>(it.node)];
     if (b.left < 0) {
-      for (std::uint32_t j = b.begin; j < b.end; ++j) {
-        const double* k = flat_.data() + static_cast<std::size_t>(j) * d;
-        double s = 0.0;
-        for (std::size_t i = 0; i < d; ++i) s += (q[i] - k[i]) * (q[i] - k[i]);
-        const double t = log_w_[j] - s * inv2s2_;
-        if (t > best) {
-          sum = sum * std::exp(best - t) + 1.0;
-          best = t;
-        } else if (t >= best - kPruneLog) {
-          sum += std::exp(t - best);
+      // The leaf's terms first (no exps), then: a new best rescales the sum once, and the exps
+      // of the terms within kPruneLog of the best are taken in one loop that vectorises
+      // (expNonPositive has no branches) and added in order.
+      const std::uint32_t m = b.end - b.begin;
+      double t[kLeaf], x[kLeaf];
+      if (b.delta != kNone) {
+        // q - k_{j+1} = (q - k_j) - delta: with s_j = |q - k_j|^2 and e_j = (q - k_j).delta,
+        // s_{j+1} = s_j - 2 e_j + |delta|^2 and e_{j+1} = e_j - |delta|^2.
+        const double* k = flat_.data() + static_cast<std::size_t>(b.begin) * d;
+        const double* dl = deltas_.data() + b.delta;
+        double s = 0.0, e = 0.0;
+        for (std::size_t i = 0; i < d; ++i) {
+          const double r = q[i] - k[i];
+          s += r * r;
+          e += r * dl[i];
+        }
+        for (std::uint32_t j = 0; j < m; ++j) {
+          t[j] = log_w_[b.begin + j] - std::max(0.0, s) * inv2s2_;
+          s += b.delta2 - 2.0 * e;
+          e -= b.delta2;
+        }
+      } else {
+        for (std::uint32_t j = 0; j < m; ++j) {
+          const double* k = flat_.data() + static_cast<std::size_t>(b.begin + j) * d;
+          double s = 0.0;
+          for (std::size_t i = 0; i < d; ++i) s += (q[i] - k[i]) * (q[i] - k[i]);
+          t[j] = log_w_[b.begin + j] - s * inv2s2_;
         }
       }
+      double mx = t[0];
+      for (std::uint32_t j = 1; j < m; ++j) mx = std::max(mx, t[j]);
+      if (mx > best) {
+        sum = sum > 0 ? sum * std::exp(best - mx) : 0.0;
+        best = mx;
+      }
+      const double lo = best - kPruneLog;
+      for (std::uint32_t j = 0; j < m; ++j) x[j] = t[j] >= lo ? expNonPositive(t[j] - best) : 0.0;
+      for (std::uint32_t j = 0; j < m; ++j) sum += x[j];
       continue;
     }
     const double bl = bound(balls_[static_cast<std::size_t>(b.left)]);

@@ -59,6 +59,9 @@ class Objective {
   double normalised(const Grasp& g) const;
   /// True if any link vertex is below the table (link_poses: numLinks poses of one candidate).
   bool collidesWithTable(const Pose* link_poses) const;
+  /// The same test over every vertex of every link, without the bounding spheres (the fast
+  /// path's reference in test_fast_paths).
+  bool collidesWithTableReference(const Pose* link_poses) const;
 
   /// Runs f(begin, end) over [0, n) on the configured number of threads, in fixed blocks so the
   /// split does not depend on timing (results never depend on the thread count).
@@ -72,6 +75,14 @@ class Objective {
   /// log ||L^g|| of g with log_collision taken as `collision`.
   double normalisedWith(const Grasp& g, double collision) const;
   const PlanningScene& scene_;
+  /// Per link: the centre (link frame) and radius of a sphere holding its collision vertices
+  /// (radius < 0: no geometry), so that collidesWithTable visits a link's vertices only when
+  /// the sphere reaches below the table: most links of most candidates are far above it.
+  struct LinkSphere {
+    Vec3 centre = Vec3::Zero();
+    double radius = -1.0;
+  };
+  std::vector<LinkSphere> spheres_;
   std::vector<std::shared_ptr<const PreparedExpert>> prepared_;
   std::vector<ExpertTerm> terms_;
   /// The experts' evaluation order: those that do not prune first, so that the floors passed to

@@ -33,7 +33,8 @@ class ConfigurationModel {
   /// so a run is a short segment) skips every run whose best possible term is more than
   /// kPruneLog below the best term found; the skipped mass is below K_C e^-kPruneLog of the
   /// value, so it equals logDensityReference() within K_C e^-25 (< 1e-7 for K_C <= 1e4) absolute.
-  /// No allocation.
+  /// A run of evenly spaced collinear kernels costs O(D) plus O(1) a kernel instead of O(D) a
+  /// kernel. No allocation.
   double logDensity(const Eigen::VectorXd& q) const;
   /// Same on a raw joint array of dimension() entries.
   double logDensity(const double* q) const;
@@ -61,13 +62,18 @@ class ConfigurationModel {
     std::int32_t left = -1, right = -1;
     double radius = 0.0, max_log_w = 0.0;
     std::uint32_t centre = 0;  // offset into centres_
+    // A leaf whose kernels are evenly spaced on a line (k_{begin+i} = k_begin + i delta, as
+    // Eq. 14 makes them wherever no joint meets a limit): delta's offset into deltas_ (kNone
+    // otherwise) and |delta|^2. Its squared distances then follow a recurrence, O(1) a kernel.
+    std::uint32_t delta = kNone;
+    double delta2 = 0.0;
   };
+  static constexpr std::uint32_t kNone = 0xffffffffu;
   void buildIndex();
   int buildBall(std::uint32_t begin, std::uint32_t end);
-  std::vector<double> flat_, log_w_, centres_;
+  std::vector<double> flat_, log_w_, centres_, deltas_;
   std::vector<Ball> balls_;
   double inv2s2_ = 0.0, log_norm_ = 0.0;
-  static constexpr std::uint32_t kLeaf = 8;
 };
 
 /// Eq. 14-16: h(gamma) = (1 - gamma) h_g + gamma h_t for gamma in [-beta, beta], each clamped
