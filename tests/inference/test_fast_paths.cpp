@@ -626,12 +626,16 @@ TEST(CollisionFast, GridEqualsBruteForcePenetration) {
   const auto prepared = experts::CollisionExpert().prepare(scene);
   Rng rng(21);
   const std::size_t links = static_cast<std::size_t>(f.hand->description().numLinks());
-  std::vector<Grasp> g(200);
+  std::vector<Grasp> g(400);
   std::vector<Pose> poses, one;
   const Eigen::VectorXd q = f.model->types.at(0).configuration.grasp();
-  for (auto& x : g) {
-    // Wrists around and inside the mug (the cloud is near the origin): many penetrations.
-    x.wrist = Pose(Vec3(rng.normal(0, 0.05), rng.normal(0, 0.05), rng.uniform(0.0, 0.12)), rng.uniformRotation());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    Grasp& x = g[i];
+    // Wrists around and inside the mug (the cloud is near the origin): many penetrations. The
+    // second half spreads 3x wider, so that whole links leave the cloud's grid and the table
+    // (the skip of free links' balls) as well as touch it.
+    const double spread = i < 200 ? 0.05 : 0.15;
+    x.wrist = Pose(Vec3(rng.normal(0, spread), rng.normal(0, spread), rng.uniform(0.0, 0.12)), rng.uniformRotation());
     x.joints = q;
     f.hand->forwardKinematics(x.wrist, q, one);
     poses.insert(poses.end(), one.begin(), one.end());
