@@ -632,8 +632,8 @@ TEST(CollisionFast, GridEqualsBruteForcePenetration) {
   for (std::size_t i = 0; i < g.size(); ++i) {
     Grasp& x = g[i];
     // Wrists around and inside the mug (the cloud is near the origin): many penetrations. The
-    // second half spreads 3x wider, so that whole links leave the cloud's grid and the table
-    // (the skip of free links' balls) as well as touch it.
+    // second half spreads 3x wider, so that whole links also lie outside the cloud's grid (where
+    // the grid answers "free" without a lookup) and away from the table.
     const double spread = i < 200 ? 0.05 : 0.15;
     x.wrist = Pose(Vec3(rng.normal(0, spread), rng.normal(0, spread), rng.uniform(0.0, 0.12)), rng.uniformRotation());
     x.joints = q;

@@ -70,29 +70,22 @@ void Objective::parallelFor(std::size_t n, const std::function<void(std::size_t,
   parallelBlocks(threads, n, std::max<std::size_t>(4, (n + per - 1) / per), f);
 }
 
-bool Objective::collidesWithTable(const Pose* link_poses) const {
+bool Objective::tableTest(const Pose* link_poses, bool use_spheres) const {
   const HandDescription& d = scene_.hand->description();
   const double limit = scene_.table_height - options_.table_margin;
   for (int l = 0; l < d.numLinks(); ++l) {
+    const Pose& pose = link_poses[static_cast<std::size_t>(l)];
     const LinkSphere& s = spheres_[static_cast<std::size_t>(l)];
-    if (s.radius < 0 || link_poses[static_cast<std::size_t>(l)].transform(s.centre).z() - s.radius >= limit) continue;
+    if (use_spheres && (s.radius < 0 || pose.transform(s.centre).z() - s.radius >= limit)) continue;
     for (const auto& piece : d.links[static_cast<std::size_t>(l)].collision)
       for (const Vec3& v : piece.vertices)
-        if (link_poses[static_cast<std::size_t>(l)].transform(v).z() < limit) return true;
+        if (pose.transform(v).z() < limit) return true;
   }
   return false;
 }
 
-bool Objective::collidesWithTableReference(const Pose* link_poses) const {
-  const HandDescription& d = scene_.hand->description();
-  const double limit = scene_.table_height - options_.table_margin;
-  for (int l = 0; l < d.numLinks(); ++l) {
-    for (const auto& piece : d.links[static_cast<std::size_t>(l)].collision)
-      for (const Vec3& v : piece.vertices)
-        if (link_poses[static_cast<std::size_t>(l)].transform(v).z() < limit) return true;
-  }
-  return false;
-}
+bool Objective::collidesWithTable(const Pose* link_poses) const { return tableTest(link_poses, true); }
+bool Objective::collidesWithTableReference(const Pose* link_poses) const { return tableTest(link_poses, false); }
 
 double Objective::normalised(const Grasp& g) const { return normalisedWith(g, g.log_collision); }
 
