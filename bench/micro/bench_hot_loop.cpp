@@ -132,6 +132,40 @@ void queryDensityRealBounded(benchmark::State& st) {
   st.counters["max_abs_err"] = worst;
   st.counters["exact_share"] = exact / count;
 }
+// Neighbour lists (QueryDensity::Neighbourhood) on the same densities and poses, reach range(0)
+// mm and 0.4 rad: "gather" times making a list around a pose, "in_hood" the evaluation at a pose
+// moved by half the reach (and 0.2 rad) from the list's anchor, the case an annealing proposal
+// hits; counter "listed": the kernels per list.
+void queryDensityRealHood(benchmark::State& st, bool gather) {
+  const RealDensities& r = realDensities();
+  const double reach = 1e-3 * static_cast<double>(st.range(0)), turn = 0.4;
+  std::vector<std::vector<QueryDensity::Neighbourhood>> hoods(r.densities.size());
+  std::vector<std::vector<Pose>> moved(r.densities.size());
+  Rng rng(11);
+  double listed = 0.0, count = 0.0;
+  for (std::size_t d = 0; d < r.densities.size(); ++d)
+    for (const Pose& x : r.poses[d]) {
+      hoods[d].emplace_back();
+      r.densities[d].neighbourhood(x, reach, turn, hoods[d].back());
+      listed += static_cast<double>(hoods[d].back().kernels.size()), count += 1.0;
+      Pose y(x.p + 0.5 * reach * rng.unitVector(), (x.q * Quat(Eigen::AngleAxisd(0.2, rng.unitVector()))).normalized());
+      if (!r.densities[d].covers(hoods[d].back(), y)) throw std::runtime_error("bench: moved pose not covered");
+      moved[d].push_back(y);
+    }
+  std::size_t i = 0, n = 0;
+  QueryDensity::Neighbourhood scratch;
+  for (auto _ : st) {
+    const std::size_t d = (i / 64) % r.densities.size();
+    if (gather) {
+      benchmark::DoNotOptimize(r.densities[d].neighbourhood(r.poses[d][i & 63], reach, turn, scratch));
+    } else {
+      benchmark::DoNotOptimize(r.densities[d].logDensityIn(hoods[d][i & 63], moved[d][i & 63]));
+    }
+    ++i, ++n;
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(n));
+  st.counters["listed"] = listed / count;
+}
 ConfigurationModel configModel() {
   Rng rng(5);
   Eigen::VectorXd a(20), b(20);
@@ -192,6 +226,8 @@ BENCHMARK_CAPTURE(queryDensity, index_cap20, false)
     ->Args({500, 8, 20})->Args({2000, 8, 20})->Args({5000, 8, 20})->Args({20000, 8, 20});
 BENCHMARK_CAPTURE(queryDensityReal, index, false);
 BENCHMARK_CAPTURE(queryDensityReal, brute_force, true);
+BENCHMARK_CAPTURE(queryDensityRealHood, gather, true)->Arg(0)->Arg(5)->Arg(10)->Arg(20);
+BENCHMARK_CAPTURE(queryDensityRealHood, in_hood, false)->Arg(0)->Arg(5)->Arg(10)->Arg(20);
 BENCHMARK(queryDensityRealBounded)->Args({4, 0})->Args({8, 0})->Args({16, 0})->Args({32, 0})->Args({8, 10})->Args({16, 10});
 BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
 BENCHMARK_CAPTURE(configuration, ball_tree, false);

@@ -13,13 +13,40 @@ void ContactExpertOptions::validate() const {
   if (max_neighbours < 0 || max_neighbours > QueryDensity::kMaxNeighbours)
     throw InputError("contact expert 'max_neighbours': must be in [0, " + std::to_string(QueryDensity::kMaxNeighbours) + "]");
   if (max_leaves < 0) throw InputError("contact expert 'max_leaves': must be >= 0 (0: exact search)");
+  if (!(neighbourhood_reach >= 0 && neighbourhood_reach <= 1))
+    throw InputError("contact expert 'neighbourhood_reach': must be in [0, 1] m");
+  if (!(neighbourhood_turn >= 0 && neighbourhood_turn <= M_PI))
+    throw InputError("contact expert 'neighbourhood_turn': must be in [0, pi] rad");
 }
 
 namespace {
 
+// Per slot: the grasp type its lists belong to, and one neighbour list per query density of
+// that type (lists of another type's densities would index the wrong kernels).
+class ContactCache : public ExpertCache {
+ public:
+  ContactCache(std::size_t slots, std::size_t per_slot) : per_slot_(per_slot), types_(slots, -1), hoods_(slots * per_slot) {}
+  // The lists of `slot` for grasp type `type`, emptied if the slot last held another type.
+  QueryDensity::Neighbourhood* slot(std::size_t slot, int type) {
+    if (slot >= types_.size()) throw InternalError("contact expert: cache slot out of range");
+    QueryDensity::Neighbourhood* h = &hoods_[slot * per_slot_];
+    if (types_[slot] != type) {
+      for (std::size_t i = 0; i < per_slot_; ++i) h[i].radius2 = -1.0;
+      types_[slot] = type;
+    }
+    return h;
+  }
+
+ private:
+  std::size_t per_slot_;
+  std::vector<int> types_;
+  std::vector<QueryDensity::Neighbourhood> hoods_;
+};
+
 class PreparedContact : public PreparedExpert {
  public:
-  PreparedContact(const PlanningScene& scene, ContactExpertOptions o) : scene_(scene), cap_(o.max_neighbours), leaves_(o.max_leaves) {
+  PreparedContact(const PlanningScene& scene, ContactExpertOptions o)
+      : scene_(scene), cap_(o.max_neighbours), leaves_(o.max_leaves), reach_(o.neighbourhood_reach), turn_(o.neighbourhood_turn) {
     for (const auto& type : scene.densities) {
       double mx = 0.0;
       for (const auto& q : type) mx = std::max(mx, q.rawWeightSum());
@@ -38,6 +65,10 @@ class PreparedContact : public PreparedExpert {
   double upperBound(int type) const override { return rest_[static_cast<std::size_t>(type)][0]; }
   bool prunes() const override { return true; }
   void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override { run(b, out, false, floors); }
+  std::unique_ptr<ExpertCache> makeCache(std::size_t slots) const override {
+    if (reach_ <= 0.0 || cap_ != 0 || leaves_ != 0) return nullptr;  // lists serve the exact, uncapped search
+    return std::make_unique<ContactCache>(slots, static_cast<std::size_t>(scene_.maxDensities()));
+  }
 
  private:
   // With floors: a candidate stops being evaluated once its partial sum plus the bound of the
@@ -62,14 +93,24 @@ class PreparedContact : public PreparedExpert {
       out[k] = 0.0;
       if (below(k, 0)) out[k] = ninf;
     }
+    // The neighbour lists apply to the exact uncapped search only (makeCache made none otherwise).
+    ContactCache* cache = reference ? nullptr : static_cast<ContactCache*>(b.cache);
     for (std::size_t i = 0; i < dens.size(); ++i) {
       const std::size_t link = static_cast<std::size_t>(dens[i].link());
       for (std::size_t k = 0; k < b.size; ++k) {
         if (out[k] == ninf) continue;  // below its floor (never -inf otherwise: log Q_i is finite)
         const Pose& p = b.link_poses[k * links_ + link];
-        out[k] += off[i] + (reference    ? dens[i].logDensityReference(p, cap_)
-                            : leaves_ > 0 ? dens[i].logDensityBounded(p, cap_, leaves_)
-                                          : dens[i].logDensity(p, cap_));
+        double v;
+        if (cache) {
+          QueryDensity::Neighbourhood& h = cache->slot(b.first_slot + k, b.type)[i];
+          // = logDensity(p), bit for bit, whether the list covers p or is made around it.
+          v = dens[i].covers(h, p) ? dens[i].logDensityIn(h, p) : dens[i].neighbourhood(p, reach_, turn_, h);
+        } else {
+          v = reference ? dens[i].logDensityReference(p, cap_)
+              : leaves_ > 0 ? dens[i].logDensityBounded(p, cap_, leaves_)
+                            : dens[i].logDensity(p, cap_);
+        }
+        out[k] += off[i] + v;
         if (i + 1 < dens.size() && below(k, i + 1)) out[k] = ninf;
       }
     }
@@ -79,6 +120,7 @@ class PreparedContact : public PreparedExpert {
   std::size_t links_ = 0;
   int cap_ = 0;
   int leaves_ = 0;
+  double reach_ = 0.0, turn_ = 0.0;
 };
 
 }  // namespace

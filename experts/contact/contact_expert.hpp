@@ -18,6 +18,15 @@ struct ContactExpertOptions {
   /// the k nearest of the kernels found are summed. 0: the exact search (default). The reference
   /// evaluator stays exact, so `poegrasp bench` reports the approximation's largest difference.
   int max_leaves = 0;
+  /// Neighbour lists for the exact search (QueryDensity::Neighbourhood): for an optimiser that
+  /// evaluates the same candidate slots again (annealing), each link of each slot keeps the
+  /// kernels that can be within the cut-off of any pose within this distance (m) and this
+  /// rotation (rad) of where the list was made; poses inside skip the tree, a pose outside makes
+  /// a new list around itself. The values are those of the plain search, bit for bit; only the
+  /// time changes (docs/performance.md). reach 0: no lists. Used only with max_neighbours = 0
+  /// and max_leaves = 0.
+  double neighbourhood_reach = 0.03;  ///< m, [0, 1]
+  double neighbourhood_turn = 0.3;   ///< rad, [0, pi]
   void validate() const;
 };
 

@@ -11,6 +11,10 @@ poegrasp::ParamSchema schema() {
       .withDoc("sum only the k nearest kernels within the cut-off (the paper's speed-up, the original's k = 100); 0: all");
   s.addInt("max_leaves", 0).range(0, 1000000)
       .withDoc("approximate search: visit at most this many tree leaves per link, nearest bound first; 0: exact");
+  s.addDouble("neighbourhood_reach", 0.03).range(0.0, 1.0)
+      .withDoc("m: each link of an annealing candidate keeps the kernels within reach of poses this near (faster, same values); 0: off");
+  s.addDouble("neighbourhood_turn", 0.3).range(0.0, M_PI)
+      .withDoc("rad: the rotation those neighbour lists allow for");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
@@ -18,6 +22,8 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.weight_by_match = p.getBool("weight_by_match");
   o.max_neighbours = static_cast<int>(p.getInt("max_neighbours"));
   o.max_leaves = static_cast<int>(p.getInt("max_leaves"));
+  o.neighbourhood_reach = p.getDouble("neighbourhood_reach");
+  o.neighbourhood_turn = p.getDouble("neighbourhood_turn");
   return std::make_shared<poegrasp::experts::ContactExpert>(o);
 }
 }  // namespace

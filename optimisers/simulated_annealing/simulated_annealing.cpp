@@ -45,6 +45,10 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
   std::vector<Grasp> proposals;
   std::vector<double> floors, draws;  // per candidate: its acceptance floor and uniform draw u
   std::vector<char> table_rejects;
+  // The experts' memory of each candidate slot (the contact expert's neighbour lists), made when
+  // first needed and anew after each selection step, which reorders the slots. Values never
+  // depend on it.
+  std::unique_ptr<Objective::Cache> cache;
   for (int k = 1; k <= o.steps; ++k) {
     interrupt::throwIfRequested();  // Ctrl-C: stop between steps (nothing is written half-way)
     if (std::find(o.selection_steps.begin(), o.selection_steps.end(), k) != o.selection_steps.end()) {
@@ -57,6 +61,7 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
       std::stable_sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
         return a.type != b.type ? a.type < b.type : a.id < b.id;
       });
+      cache.reset();
     }
     const double t = o.steps == 1 ? o.t_first : o.t_first + (o.t_last - o.t_first) * (k - 1) / (o.steps - 1);
     // Proposals (reference-parameters.md, the original's): each candidate draws from its own
@@ -101,7 +106,8 @@ OptimiserReport SimulatedAnnealing::optimise(const Objective& objective, std::ve
     });
     // Outcomes are those of evaluating every proposal in full (test_fast_paths,
     // BoundedAcceptanceAnnealsIdentically), at a fraction of the cost: most proposals are rejected.
-    objective.evaluateLikelihoodAbove(proposals, floors, table_rejects);
+    if (!cache) cache = objective.makeCache(proposals.size());
+    objective.evaluateLikelihoodAbove(proposals, floors, table_rejects, *cache);
     report.evaluations += proposals.size();
     objective.parallelFor(grasps.size(), [&](std::size_t b, std::size_t e) {
       for (std::size_t m = b; m < e; ++m) {

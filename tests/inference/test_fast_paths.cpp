@@ -100,6 +100,65 @@ TEST(QueryDensityFast, MatchesBruteForceAtBothCutoffsAndClusteredOrientations) {
   }
 }
 
+// Neighbour lists (QueryDensity::Neighbourhood): around random anchors (anywhere, and near
+// kernels), at poses moved within the list's radius, the list's value is the tree search's bit
+// for bit, and making a list returns the value at its anchor bit for bit. A kernel within the
+// cut-off missing from a list would change the sum by >= 1e-9 relative (its term is >= e^-12 w_j,
+// weights within a factor 11 of each other), far above the last bit. Poses reach the radius's
+// edge (a move bisected to d2 = (1 - 1e-9) R^2 from the anchor), where the list's margin is spent:
+// a list made for a radius 10 % smaller fails it.
+TEST(QueryDensityFast, NeighbourhoodEqualsTheSearchBitForBit) {
+  Rng rng(29);
+  std::size_t covered = 0, uncovered = 0, edge = 0;
+  for (const double sigma : {0.004, 0.008}) {
+    const QueryDensity d = randomDensity(5000, sigma, 200.0, 17, 12.0);
+    const double a = 1.0 / (2.0 * sigma * sigma);
+    auto dist = [&](const Pose& x, const Pose& y) {
+      return a * (x.p - y.p).squaredNorm() + d.kappa() * (1.0 - std::min(1.0, std::abs(x.q.dot(y.q))));
+    };
+    QueryDensity::Neighbourhood hood;
+    for (int i = 0; i < 200; ++i) {
+      const Pose anchor = testPose(d, rng, i);
+      const double reach = (i % 4) * 0.01, turn = (i % 3) * 0.15;
+      ASSERT_EQ(d.neighbourhood(anchor, reach, turn, hood), d.logDensity(anchor)) << i;
+      ASSERT_TRUE(d.covers(hood, anchor));
+      EXPECT_TRUE(std::is_sorted(hood.kernels.begin(), hood.kernels.end()));
+      for (int k = 0; k < 10; ++k) {
+        // A move of random direction as far as the margins, then shortened (position and
+        // rotation together) to a distance d2 from the anchor of (1 - 1e-9) R^2 (k = 0), a
+        // random fraction of R^2, or of 2 R^2 (k = 9: some poses outside).
+        const Vec3 dp = (reach + 0.002) * rng.unitVector();
+        const Quat q1 = (anchor.q * Quat(Eigen::AngleAxisd(turn + 0.05, rng.unitVector()))).normalized();
+        auto at = [&](double t) { return Pose(anchor.p + t * dp, anchor.q.slerp(t, q1).normalized()); };
+        const double want = hood.radius2 * (k == 0 ? 1.0 - 1e-9 : k == 9 ? 2.0 * rng.uniform() : rng.uniform());
+        double lo = 0.0, hi = 1.0;
+        for (int it = 0; it < 60; ++it) (dist(at(0.5 * (lo + hi)), anchor) > want ? hi : lo) = 0.5 * (lo + hi);
+        const Pose s = at(k == 9 ? hi : lo);
+        if (!d.covers(hood, s)) {
+          ++uncovered;
+          continue;
+        }
+        ++covered;
+        edge += k == 0;
+        ASSERT_EQ(d.logDensityIn(hood, s), d.logDensity(s)) << i << " " << k;
+      }
+    }
+    // Far from every kernel: the floor, from the list as from the tree.
+    const Pose far(Vec3(1.0, 0, 0), Quat::Identity());
+    EXPECT_EQ(d.neighbourhood(far, 0.01, 0.1, hood), d.floorLog());
+    EXPECT_TRUE(hood.kernels.empty());
+    EXPECT_EQ(d.logDensityIn(hood, far), d.floorLog());
+  }
+  EXPECT_GT(covered, 3000u);
+  EXPECT_GT(edge, 300u);
+  EXPECT_GT(uncovered, 50u);
+  const QueryDensity d = randomDensity(100, 0.005, 200.0, 3);
+  QueryDensity::Neighbourhood hood;
+  EXPECT_FALSE(d.covers(hood, Pose()));  // an empty list covers nothing
+  EXPECT_THROW(d.neighbourhood(Pose(), -0.01, 0.1, hood), InputError);
+  EXPECT_THROW(d.neighbourhood(Pose(), 0.01, 4.0, hood), InputError);
+}
+
 // The neighbour cap (the paper's k nearest): the tree's k-nearest search equals the brute-force
 // selection of the k smallest distances, whether or not the cap binds, and a cap above the count
 // within the cut-off changes nothing.
@@ -536,6 +595,49 @@ TEST(ObjectiveFast, BoundedAcceptanceAnnealsIdentically) {
     EXPECT_EQ((a[i].wrist.p - b[i].wrist.p).norm(), 0.0);
     EXPECT_EQ((a[i].joints - b[i].joints).norm(), 0.0);
   }
+}
+
+// The contact expert's neighbour lists change the cost of annealing, not its steps: the same
+// grasps as annealing without them (neighbourhood_reach = 0), bit for bit, with 1 and 2 threads.
+TEST(ObjectiveFast, NeighbourListsAnnealIdentically) {
+  const Fixture& f = fixture();
+  experts::ContactExpertOptions off;
+  off.neighbourhood_reach = 0.0;
+  experts::ContactExpertOptions small;  // lists that miss often: remade around many proposals
+  small.neighbourhood_reach = 0.002;
+  small.neighbourhood_turn = 0.02;
+  const TwoThreadObjective t(f);
+  std::vector<Grasp> seeds = t.planner.seedGrasps(t.scene, 600, 6);
+  optimisers::SimulatedAnnealingOptions so;
+  so.steps = 40;
+  so.selection_steps = {1, 20};
+  so.keep_fraction = 0.5;
+  const optimisers::SimulatedAnnealing sa(so);
+  std::vector<Grasp> with = seeds;
+  sa.optimise(t.objective, with, 91);
+  for (const auto& o : {off, small}) {
+    for (int threads : {1, 2}) {
+      const std::vector<std::shared_ptr<const Expert>> ex{std::make_shared<experts::ContactExpert>(o), f.experts[1], f.experts[2]};
+      ObjectiveOptions oo = f.options.objective;
+      oo.threads = threads;
+      const Objective objective(t.scene, ex, oo);
+      EXPECT_EQ(objective.makeCache(10)->slots(), 10u);
+      std::vector<Grasp> g = seeds;
+      sa.optimise(objective, g, 91);
+      ASSERT_EQ(g.size(), with.size());
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        ASSERT_EQ(g[i].id, with[i].id) << i;
+        EXPECT_EQ(g[i].log_normalised, with[i].log_normalised);
+        EXPECT_EQ((g[i].wrist.p - with[i].wrist.p).norm(), 0.0);
+        EXPECT_EQ((g[i].joints - with[i].joints).norm(), 0.0);
+      }
+    }
+  }
+  // A cache too small for the batch is refused, not overrun.
+  std::vector<Grasp> g(seeds.begin(), seeds.begin() + 20);
+  t.objective.evaluateLikelihood(g);
+  const auto cache = t.objective.makeCache(10);
+  EXPECT_THROW(t.objective.evaluateLikelihoodAbove(g, std::vector<double>(20), std::vector<char>(20), *cache), InternalError);
 }
 
 namespace {

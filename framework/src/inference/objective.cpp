@@ -104,7 +104,7 @@ double Objective::normalisedWith(const Grasp& g, double collision) const {
 void Objective::evaluate(std::vector<Grasp>& grasps, Mode mode) const { evaluateRange(grasps, 0, grasps.size(), mode); }
 
 void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std::size_t last, Mode mode,
-                              const double* floors, const char* table_rejects) const {
+                              const double* floors, const char* table_rejects, Cache* cache) const {
   const bool selection = mode != Mode::Likelihood;
   const bool reference = mode == Mode::SelectionReference;
   const bool collision_only = mode == Mode::CollisionOnly;
@@ -137,7 +137,7 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
         hand.forwardKinematics(grasps[i + k].wrist, grasps[i + k].joints, one);
         std::copy(one.begin(), one.end(), poses.begin() + static_cast<std::ptrdiff_t>(k * links));
       }
-      ExpertBatch batch{grasps[i].type, &grasps[i], n, poses.data()};
+      ExpertBatch batch{grasps[i].type, &grasps[i], n, poses.data(), nullptr, i};
       if (values.size() < n) values.resize(n);
       for (std::size_t k = 0; k < n; ++k) {
         Grasp& g = grasps[i + k];
@@ -156,6 +156,7 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
       for (std::size_t oi = 0; oi < order_.size(); ++oi) {
         const std::size_t e = order_[oi];
         if (terms_[e] == ExpertTerm::Collision ? !selection : collision_only) continue;
+        batch.cache = cache ? cache->experts_[e].get() : nullptr;
         if (reference) {
           prepared_[e]->evaluateReference(batch, values.data());
         } else if (bounded && prepared_[e]->prunes()) {
@@ -206,6 +207,22 @@ void Objective::evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::v
 }
 void Objective::evaluateSelection(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Selection); }
 void Objective::evaluateSelectionReference(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::SelectionReference); }
+
+std::unique_ptr<Objective::Cache> Objective::makeCache(std::size_t slots) const {
+  auto c = std::make_unique<Cache>();
+  c->slots_ = slots;
+  for (const auto& p : prepared_) c->experts_.push_back(p->makeCache(slots));
+  return c;
+}
+
+void Objective::evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
+                                        const std::vector<char>& table_rejects, Cache& cache) const {
+  if (floors.size() != grasps.size() || table_rejects.size() != grasps.size())
+    throw InternalError("objective: evaluateLikelihoodAbove needs one floor and one table flag per grasp");
+  if (grasps.size() > cache.slots_ || cache.experts_.size() != prepared_.size())
+    throw InternalError("objective: the cache has fewer slots than grasps, or is another objective's");
+  evaluateRange(grasps, 0, grasps.size(), Mode::Likelihood, floors.data(), table_rejects.data(), &cache);
+}
 
 std::size_t Objective::selectTop(std::vector<Grasp>& grasps, std::size_t keep) const {
   const std::size_t n = grasps.size();

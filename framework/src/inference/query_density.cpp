@@ -7,6 +7,10 @@
 #include "poegrasp/core/simd.hpp"
 #include "poegrasp/math/fast_exp.hpp"
 
+#ifdef POEGRASP_X86_DISPATCH
+#include <immintrin.h>
+#endif
+
 namespace poegrasp {
 
 void QueryDensityOptions::validate() const {
@@ -56,6 +60,7 @@ constexpr std::uint32_t kLeafSize = 64;
 constexpr double kSlack = 1e-9;
 constexpr int kStackSize = 128;  // > tree depth + 1 (median splits: depth <= 18 for 1e6 kernels)
 using Vec4 = Eigen::Vector4d;
+inline double square(double x) { return x * x; }
 Vec4 wxyz(const Quat& q) { return Vec4(q.w(), q.x(), q.y(), q.z()); }
 }  // namespace
 
@@ -202,6 +207,14 @@ void QueryDensity::buildTree() {
     }
   }
   for (std::size_t at = 0; at < n; ++at) lw_[at] = log_weights_[idx[at]];
+  rows_.assign(8 * n, 0.0);
+  for (const Node& leaf : nodes_) {
+    if (leaf.left >= 0) continue;
+    const std::uint32_t m = leaf.end - leaf.begin;
+    const double* base = &block_[8 * static_cast<std::size_t>(leaf.begin)];
+    for (std::uint32_t i = 0; i < m; ++i)
+      for (int comp = 0; comp < 8; ++comp) rows_[8 * (static_cast<std::size_t>(leaf.begin) + i) + comp] = base[comp * m + i];
+  }
 }
 
 double QueryDensity::finish(double sum) const {
@@ -337,6 +350,9 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensity(const Pose& pose, int cap) c
   if (cap <= 0) {
     AllWithin acc;
     const double limit = cutoff_ + kSlack;
+    // Left child first (no threshold shrinks here, so the order costs nothing): the leaves are
+    // visited in the tree's order and the terms added in ascending tree position, the order
+    // logDensityIn adds them in too.
     while (top > 0) {
       const Node& n = nodes_[static_cast<std::size_t>(stack[--top].node)];
       if (n.left < 0) {
@@ -345,7 +361,9 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensity(const Pose& pose, int cap) c
         acc.add(&lw_[n.begin], d2, n.end - n.begin, cutoff_);
         continue;
       }
-      pushChildren(n, s, a, limit, stack, top);
+      const std::int32_t l = n.left;
+      if (lowerBound(nodes_[static_cast<std::size_t>(l) + 1], s, a) <= limit) stack[top++] = {l + 1, 0.0};
+      if (lowerBound(nodes_[static_cast<std::size_t>(l)], s, a) <= limit) stack[top++] = {l, 0.0};
     }
     return finish(acc.total());
   }
@@ -367,6 +385,150 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensity(const Pose& pose, int cap) c
     pushChildren(n, s, a, near.tau + kSlack, stack, top);
   }
   return finish(near.total(lw_.data()));
+}
+
+namespace {
+// covers() accepts d2 up to R^2 + this (the rounding of |q.q| alone is ~1e-16 kappa), so that even a
+// list of radius 0 covers its own anchor; the list is made for that radius.
+constexpr double kCoverSlack = 1e-12;
+}  // namespace
+
+// The uncapped search's walk (left to right) with the list's threshold (sqrt(C) + R)^2: each
+// leaf's kernels within it are appended (in tree order) and those within the cut-off summed as
+// logDensity sums them. The threshold keeps 1e-6 of slack over the rounding of d2 (~1e-12 here
+// and in covers()), so a kernel the fast path counts at a covered pose is never left out.
+POEGRASP_HOT_CLONES double QueryDensity::neighbourhood(const Pose& anchor, double reach, double turn,
+                                                       Neighbourhood& hood) const {
+  if (!(reach >= 0.0) || !(turn >= 0.0 && turn <= M_PI))
+    throw InputError("query density: a neighbourhood needs reach >= 0 m and a turn in [0, pi] rad");
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  const double radius2 = a * reach * reach + kappa_ * (1.0 - std::cos(0.5 * turn));
+  const double list_limit = square(std::sqrt(cutoff_) + std::sqrt(radius2 + kCoverSlack)) + 1e-6;
+  const double s[7] = {anchor.p.x(), anchor.p.y(), anchor.p.z(), anchor.q.w(), anchor.q.x(), anchor.q.y(), anchor.q.z()};
+  for (int d = 0; d < 7; ++d) hood.anchor[d] = s[d];
+  hood.radius2 = radius2;
+  hood.kernels.clear();
+  const Vec3 rel = anchor.p - origin_;
+  const double r[7] = {rel.x(), rel.y(), rel.z(), s[3], s[4], s[5], s[6]};
+  const double ax2 = a * rel.squaredNorm();
+  AllWithin acc;
+  StackEntry stack[kStackSize];
+  int top = 0;
+  if (lowerBound(nodes_[0], s, a) <= list_limit) stack[top++] = {0, 0.0};
+  while (top > 0) {
+    const Node& n = nodes_[static_cast<std::size_t>(stack[--top].node)];
+    if (n.left >= 0) {
+      const std::int32_t l = n.left;
+      if (lowerBound(nodes_[static_cast<std::size_t>(l) + 1], s, a) <= list_limit) stack[top++] = {l + 1, 0.0};
+      if (lowerBound(nodes_[static_cast<std::size_t>(l)], s, a) <= list_limit) stack[top++] = {l, 0.0};
+      continue;
+    }
+    const std::uint32_t m = n.end - n.begin;
+    double d2[kLeafSize];
+    leafDistances(n, r, ax2, d2);
+    acc.add(&lw_[n.begin], d2, m, cutoff_);
+    std::size_t count = hood.kernels.size();
+    hood.kernels.resize(count + m);
+    std::uint32_t* __restrict out = hood.kernels.data();
+    for (std::uint32_t i = 0; i < m; ++i) {
+      out[count] = n.begin + i;
+      count += d2[i] <= list_limit;
+    }
+    hood.kernels.resize(count);
+  }
+  return finish(acc.total());
+}
+
+bool QueryDensity::covers(const Neighbourhood& hood, const Pose& pose) const {
+  if (hood.radius2 < 0.0) return false;
+  const double* c = hood.anchor;
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  const double dp2 = square(pose.p.x() - c[0]) + square(pose.p.y() - c[1]) + square(pose.p.z() - c[2]);
+  const double dot = std::abs(pose.q.w() * c[3] + pose.q.x() * c[4] + pose.q.y() * c[5] + pose.q.z() * c[6]);
+  return a * dp2 + kappa_ * (1.0 - std::min(1.0, dot)) <= hood.radius2 + kCoverSlack;
+}
+
+namespace {
+// d2 of kernels js[begin, end) from their rows, in the expression and order of leafDistances.
+inline void rowDistances(const double* __restrict rows, const std::uint32_t* __restrict js, std::uint32_t begin,
+                         std::uint32_t end, const double* r, double ax2, double* __restrict d2) {
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const double* x = rows + 8 * static_cast<std::size_t>(js[i]);
+    d2[i] = x[7] + ax2 - (x[0] * r[0] + x[1] * r[1] + x[2] * r[2]) - std::abs(x[3] * r[3] + x[4] * r[4] + x[5] * r[5] + x[6] * r[6]);
+  }
+}
+#ifdef POEGRASP_X86_DISPATCH
+// The same, eight kernels at a time: eight rows (one 64-byte load each) transposed in registers to
+// the eight figures of eight kernels, then the same operations in the same order lane by lane
+// (no fused multiply-adds), so the same bits. The compiler emulates the gather with scalar loads
+// (4.3 ns a kernel); this is one load a kernel.
+__attribute__((target("avx512f"))) void rowDistances512(const double* rows, const std::uint32_t* js, std::uint32_t m,
+                                                        const double* r, double ax2, double* d2) {
+  const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512i ic = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), id = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  __m512d rv[7];
+  for (int d = 0; d < 7; ++d) rv[d] = _mm512_set1_pd(r[d]);
+  const __m512d vax2 = _mm512_set1_pd(ax2);
+  std::uint32_t i = 0;
+  for (; i + 8 <= m; i += 8) {
+    __m512d x[8];
+    for (int k = 0; k < 8; ++k) x[k] = _mm512_loadu_pd(rows + 8 * static_cast<std::size_t>(js[i + k]));
+    // x[k][c] -> v[c][k]: pairs, then 128-bit lanes, then 256-bit halves.
+    const __m512d t0 = _mm512_unpacklo_pd(x[0], x[1]), t1 = _mm512_unpackhi_pd(x[0], x[1]);
+    const __m512d t2 = _mm512_unpacklo_pd(x[2], x[3]), t3 = _mm512_unpackhi_pd(x[2], x[3]);
+    const __m512d t4 = _mm512_unpacklo_pd(x[4], x[5]), t5 = _mm512_unpackhi_pd(x[4], x[5]);
+    const __m512d t6 = _mm512_unpacklo_pd(x[6], x[7]), t7 = _mm512_unpackhi_pd(x[6], x[7]);
+    const __m512d u0 = _mm512_permutex2var_pd(t0, ia, t2), u1 = _mm512_permutex2var_pd(t1, ia, t3);
+    const __m512d u2 = _mm512_permutex2var_pd(t0, ib, t2), u3 = _mm512_permutex2var_pd(t1, ib, t3);
+    const __m512d u4 = _mm512_permutex2var_pd(t4, ia, t6), u5 = _mm512_permutex2var_pd(t5, ia, t7);
+    const __m512d u6 = _mm512_permutex2var_pd(t4, ib, t6), u7 = _mm512_permutex2var_pd(t5, ib, t7);
+    const __m512d px = _mm512_permutex2var_pd(u0, ic, u4), qx = _mm512_permutex2var_pd(u0, id, u4);
+    const __m512d py = _mm512_permutex2var_pd(u1, ic, u5), qy = _mm512_permutex2var_pd(u1, id, u5);
+    const __m512d pz = _mm512_permutex2var_pd(u2, ic, u6), qz = _mm512_permutex2var_pd(u2, id, u6);
+    const __m512d qw = _mm512_permutex2var_pd(u3, ic, u7), cc = _mm512_permutex2var_pd(u3, id, u7);
+    const __m512d dp = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(px, rv[0]), _mm512_mul_pd(py, rv[1])), _mm512_mul_pd(pz, rv[2]));
+    const __m512d dq = _mm512_add_pd(
+        _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(qw, rv[3]), _mm512_mul_pd(qx, rv[4])), _mm512_mul_pd(qy, rv[5])),
+        _mm512_mul_pd(qz, rv[6]));
+    _mm512_storeu_pd(d2 + i, _mm512_sub_pd(_mm512_sub_pd(_mm512_add_pd(cc, vax2), dp), _mm512_abs_pd(dq)));
+  }
+  rowDistances(rows, js, i, m, r, ax2, d2);
+}
+#else
+inline void rowDistances512(const double* rows, const std::uint32_t* js, std::uint32_t m, const double* r, double ax2,
+                            double* d2) {
+  rowDistances(rows, js, 0, m, r, ax2, d2);
+}
+#endif
+}  // namespace
+
+// The kernels of the hood in chunks: their distances from the rows (the expression of
+// leafDistances, so the same bits), then the terms within the cut-off compacted and added in
+// order as in the uncapped search (AllWithin): the same sum, bit for bit.
+POEGRASP_HOT_CLONES double QueryDensity::logDensityIn(const Neighbourhood& hood, const Pose& pose) const {
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  const Vec3 rel = pose.p - origin_;
+  const double r[7] = {rel.x(), rel.y(), rel.z(), pose.q.w(), pose.q.x(), pose.q.y(), pose.q.z()};
+  const double ax2 = a * rel.squaredNorm();
+  AllWithin acc;
+  const std::uint32_t* list = hood.kernels.data();
+  const std::size_t total = hood.kernels.size();
+  const double* __restrict lw = lw_.data();
+  double d2[kLeafSize], w[kLeafSize];
+#ifdef POEGRASP_X86_DISPATCH
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+#else
+  constexpr bool avx512 = false;
+#endif
+  for (std::size_t at = 0; at < total; at += kLeafSize) {
+    const std::uint32_t m = static_cast<std::uint32_t>(std::min<std::size_t>(kLeafSize, total - at));
+    const std::uint32_t* __restrict js = list + at;
+    if (avx512) rowDistances512(rows_.data(), js, m, r, ax2, d2);
+    else rowDistances(rows_.data(), js, 0, m, r, ax2, d2);
+    for (std::uint32_t i = 0; i < m; ++i) w[i] = lw[js[i]];
+    acc.add(w, d2, m, cutoff_);
+  }
+  return finish(acc.total());
 }
 
 // Priority search (FLANN's): descend from the most promising branch to a leaf along the nearer

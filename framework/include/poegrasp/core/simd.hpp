@@ -12,6 +12,10 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && defined(__ELF__) && !defined(POEGRASP_NO_CLONES) && \
     !defined(__SANITIZE_ADDRESS__)
 #define POEGRASP_HOT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+// Hand-written AVX-512 kernels (intrinsics in a function with target("avx512f"), chosen at run
+// time by __builtin_cpu_supports) where the compiler cannot vectorise a loop itself; each has a
+// plain fallback with the same values.
+#define POEGRASP_X86_DISPATCH 1
 #else
 #define POEGRASP_HOT_CLONES
 #endif

@@ -18,12 +18,27 @@ namespace poegrasp {
 /// Eq. 23 (the annealing objective); collision is used only at selection steps (Sec. 4.2).
 enum class ExpertTerm { Contact, Configuration, Collision };
 
+/// What an expert may remember about each candidate slot of an optimiser between evaluations
+/// (a slot: the place of a candidate in the optimiser's array, which its proposals reuse), to
+/// evaluate the next pose of that slot faster: the contact expert keeps each link's nearby
+/// kernels (QueryDensity::Neighbourhood). Made by PreparedExpert::makeCache, owned by the
+/// caller, and destroyed before the prepared expert. A cache may change the cost, never a value:
+/// an evaluation with a cache returns what it returns without one, bit for bit. Different slots
+/// may be evaluated concurrently; one slot by one thread at a time.
+class ExpertCache {
+ public:
+  virtual ~ExpertCache() = default;
+};
+
 /// A batch of candidates of one grasp type with their link poses (candidate-major, numLinks each).
 struct ExpertBatch {
   int type = 0;
   const Grasp* grasps = nullptr;
   std::size_t size = 0;
   const Pose* link_poses = nullptr;
+  /// Optional: a cache from this expert's makeCache; candidate k of the batch is slot first_slot + k.
+  ExpertCache* cache = nullptr;
+  std::size_t first_slot = 0;
 };
 
 class PreparedExpert {
@@ -46,6 +61,8 @@ class PreparedExpert {
   /// value below floors[k] (the expert may stop as soon as it knows). Where the value is >=
   /// floors[k], out[k] must equal what evaluate() returns, bit for bit. Default: evaluate().
   virtual void evaluateAbove(const ExpertBatch& batch, const double* /*floors*/, double* out) const { evaluate(batch, out); }
+  /// A cache for `slots` candidate slots (ExpertCache), or none (the default: nothing to keep).
+  virtual std::unique_ptr<ExpertCache> makeCache(std::size_t /*slots*/) const { return nullptr; }
 };
 
 class Expert : public Component {

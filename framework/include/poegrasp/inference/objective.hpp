@@ -40,6 +40,22 @@ class Objective {
   /// one entry per grasp; a floor of -inf asks for the exact value.
   void evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
                                const std::vector<char>& table_rejects) const;
+  /// Every expert's ExpertCache for `slots` candidate slots (grasp k of an evaluation is slot k).
+  class Cache {
+   public:
+    std::size_t slots() const { return slots_; }
+   private:
+    friend class Objective;
+    std::size_t slots_ = 0;
+    std::vector<std::unique_ptr<ExpertCache>> experts_;  // per expert; null where it keeps none
+  };
+  /// A cache for an optimiser that evaluates the same slots again and again (an annealing run's
+  /// candidates and their proposals). It must not outlive this objective.
+  std::unique_ptr<Cache> makeCache(std::size_t slots) const;
+  /// evaluateLikelihoodAbove with the experts' caches: the same values, bit for bit, usually
+  /// faster. grasps.size() <= cache.slots(); grasp k uses slot k.
+  void evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
+                               const std::vector<char>& table_rejects, Cache& cache) const;
   /// Also fills log_collision, table_collision and log_normalised (Eq. 26, with W of Eq. 24-25).
   void evaluateSelection(std::vector<Grasp>& grasps) const;
   /// Same as evaluateSelection but with every expert's brute-force reference.
@@ -71,7 +87,7 @@ class Objective {
   enum class Mode { Likelihood, Selection, SelectionReference, CollisionOnly };
   void evaluate(std::vector<Grasp>& grasps, Mode mode) const;
   void evaluateRange(std::vector<Grasp>& grasps, std::size_t begin, std::size_t end, Mode mode,
-                     const double* floors = nullptr, const char* table_rejects = nullptr) const;
+                     const double* floors = nullptr, const char* table_rejects = nullptr, Cache* cache = nullptr) const;
   /// Any link vertex below the table? With use_spheres, a link whose sphere is above it is skipped.
   bool tableTest(const Pose* link_poses, bool use_spheres) const;
   /// log ||L^g|| of g with log_collision taken as `collision`.

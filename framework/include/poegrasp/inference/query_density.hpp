@@ -79,6 +79,30 @@ class QueryDensity {
   /// The same quantity by brute force over every kernel (the reference of the fast path), with the
   /// same cap rule.
   double logDensityReference(const Pose& s, int max_neighbours = 0) const;
+  /// A superset of the kernels within the cut-off of every pose near an anchor pose, kept by a
+  /// caller between evaluations at poses that move little (an annealing candidate's proposals:
+  /// Verlet's neighbour lists in molecular dynamics). logDensityIn() over it is logDensity()
+  /// without the tree walk. "Near" is in the kernel distance itself: d2 = a |dp|^2 + kappa (1 -
+  /// |q.q'|) is the square of a metric (a |dp|^2 plus kappa / 2 times the squared chordal distance
+  /// of the quaternions, sign-aligned), so a pose within sqrt(d2) <= R of the anchor has every
+  /// kernel within the cut-off C among those within (sqrt(C) + R)^2 of the anchor. Plain data;
+  /// it belongs to the density that made it.
+  struct Neighbourhood {
+    double anchor[7] = {0, 0, 0, 1, 0, 0, 0};  ///< position (m), then the quaternion (w, x, y, z)
+    double radius2 = -1.0;  ///< R^2: poses with d2 <= R^2 from the anchor are covered; < 0: none
+    std::vector<std::uint32_t> kernels;  ///< positions in the tree's order, ascending
+  };
+  /// Makes `hood` the list around `anchor` for poses up to `reach` metres and `turn` radians of
+  /// rotation away (R^2 = a reach^2 + kappa (1 - cos(turn / 2)): a pose may trade one for the
+  /// other), reusing its storage; reach >= 0, turn in [0, pi]. Returns logDensity(anchor), bit
+  /// for bit: the list is made in the same walk as the value.
+  double neighbourhood(const Pose& anchor, double reach, double turn, Neighbourhood& hood) const;
+  /// True if `pose` is within hood's radius of its anchor (and hood was made by this density).
+  bool covers(const Neighbourhood& hood, const Pose& pose) const;
+  /// logDensity(pose) (no cap), bit for bit, over the kernels of a hood that covers(pose): the
+  /// same terms, added in the same order (the uncapped search visits the tree left to right).
+  double logDensityIn(const Neighbourhood& hood, const Pose& pose) const;
+
   /// The value of a kernel of average weight exactly at the cut-off: the finite floor.
   double floorLog() const { return floor_log_; }
   /// An upper bound of logDensity() and logDensityReference() at any pose: the weights sum to 1
@@ -101,6 +125,9 @@ class QueryDensity {
   // (leafDistances() in the .cpp); their log weights; order_[j], the kernels() index of tree
   // position j.
   std::vector<double> block_, lw_;
+  // The same eight figures per kernel, kernel-major (one cache line each) in tree order: what
+  // logDensityIn reads for a scattered list of kernels.
+  std::vector<double> rows_;
   std::vector<std::uint32_t> order_;
   Vec3 origin_ = Vec3::Zero();
   /// A node of the kernel tree: the bounding box of its kernels' positions and a cone of radius
