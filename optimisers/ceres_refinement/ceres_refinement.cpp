@@ -27,6 +27,7 @@ namespace {
 struct Residual {
   const Objective* objective = nullptr;
   const LocalParameterisation* param = nullptr;
+  Objective::Cache* cache = nullptr;  // one slot: this candidate's evaluations
   double m = 0.0;
   mutable std::size_t evaluations = 0;
   mutable double best = -1e300;
@@ -36,7 +37,7 @@ struct Residual {
   bool operator()(double const* const* x, double* residual) const {
     try {
       Grasp g = param->apply(x[0]);
-      const double v = logLikelihoodOf(*objective, g);
+      const double v = logLikelihoodOf(*objective, g, cache);
       ++evaluations;
       if (!std::isfinite(v)) return false;
       if (v > best) {
@@ -68,6 +69,8 @@ OptimiserReport CeresRefinement::optimise(const Objective& objective, std::vecto
       LocalParameterisation param(hand, g, options_.bounds);
       std::vector<double> x = param.start();
       auto* residual = new Residual;
+      const std::unique_ptr<Objective::Cache> cache = objective.makeCache(1);  // outlives the problem below
+      residual->cache = cache.get();
       residual->objective = &objective;
       residual->param = &param;
       residual->m = g.log_likelihood + options_.margin;

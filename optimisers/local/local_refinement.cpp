@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace poegrasp::optimisers {
 
@@ -57,9 +58,12 @@ std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector
   return order;
 }
 
-double logLikelihoodOf(const Objective& objective, Grasp& g) {
+double logLikelihoodOf(const Objective& objective, Grasp& g, Objective::Cache* cache) {
   std::vector<Grasp> one{g};
-  objective.evaluateLikelihood(one);
+  if (cache)  // no floor, no table rejection: exactly evaluateLikelihood's values
+    objective.evaluateLikelihoodAbove(one, {-std::numeric_limits<double>::infinity()}, {0}, *cache);
+  else
+    objective.evaluateLikelihood(one);
   g = one[0];
   return g.log_likelihood;
 }

@@ -34,7 +34,9 @@ class LocalParameterisation {
 /// best `max_candidates` (> 0), best first (ties keep their order).
 std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector<Grasp>& grasps, int max_candidates);
 
-/// log L (Eq. 23) of one grasp, through the objective's experts.
-double logLikelihoodOf(const Objective& objective, Grasp& g);
+/// log L (Eq. 23) of one grasp, through the objective's experts; with a cache (one slot, kept
+/// for all the evaluations of one refinement: the contact expert's neighbour lists), the same
+/// value, faster.
+double logLikelihoodOf(const Objective& objective, Grasp& g, Objective::Cache* cache = nullptr);
 
 }  // namespace poegrasp::optimisers

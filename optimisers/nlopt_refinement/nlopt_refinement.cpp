@@ -36,6 +36,7 @@ struct CallbackData {
   const Objective* objective = nullptr;
   const LocalParameterisation* param = nullptr;
   nlopt::opt* opt = nullptr;
+  Objective::Cache* cache = nullptr;  // one slot: this candidate's probes
   std::size_t evaluations = 0;
   double best = -1e300;
   Grasp best_grasp;
@@ -49,7 +50,7 @@ double callback(unsigned n, const double* x, double* grad, void* data) {
   auto* d = static_cast<CallbackData*>(data);
   try {
     Grasp g = d->param->apply(x);
-    const double v = logLikelihoodOf(*d->objective, g);
+    const double v = logLikelihoodOf(*d->objective, g, d->cache);
     ++d->evaluations;
     if (v > d->best) {
       d->best = v;
@@ -79,6 +80,8 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
       LocalParameterisation param(hand, g, options_.bounds);
       nlopt::opt opt(algorithmOf(options_.algorithm), static_cast<unsigned>(param.size()));
       CallbackData data;
+      const std::unique_ptr<Objective::Cache> cache = objective.makeCache(1);
+      data.cache = cache.get();
       data.objective = &objective;
       data.param = &param;
       data.opt = &opt;

@@ -6,6 +6,7 @@
 #include "experts/collision/collision_expert.hpp"
 #include "experts/configuration/configuration_expert.hpp"
 #include "experts/contact/contact_expert.hpp"
+#include "optimisers/ceres_refinement/ceres_refinement.hpp"
 #include "optimisers/nlopt_refinement/nlopt_refinement.hpp"
 #include "optimisers/simulated_annealing/simulated_annealing.hpp"
 #include "poegrasp/hand/urdf_hand.hpp"
@@ -235,4 +236,47 @@ TEST(Refinement, NloptInitialStepBoundsTheFirstProbes) {
   optimisers::NloptRefinementOptions bad;
   bad.initial_step_joint = -0.1;
   EXPECT_THROW(optimisers::NloptRefinement{bad}, InputError);
+}
+
+// The contact expert's neighbour lists (one cache slot per refined candidate) change the cost of
+// local refinement, not its steps: NLopt's and Ceres's refinements give the same grasps, bit for
+// bit, as without lists (neighbourhood_reach = 0).
+TEST(Refinement, NeighbourListsRefineIdentically) {
+  const Transfer t("pinch");
+  const Planner planner = t.planner();
+  const PlanningScene ps = planner.buildScene(t.model, t.test_features, 4);
+  const std::vector<Grasp> seeds = planner.seedGrasps(ps, 24, 5);
+  experts::ContactExpertOptions off;
+  off.neighbourhood_reach = 0.0;
+  std::vector<std::shared_ptr<const Expert>> without = planner.experts();
+  for (auto& e : without)
+    if (std::dynamic_pointer_cast<const experts::ContactExpert>(e)) e = std::make_shared<experts::ContactExpert>(off);
+  const Objective with_lists(ps, planner.experts(), planner.options().objective);
+  const Objective no_lists(ps, without, planner.options().objective);
+  ASSERT_TRUE(with_lists.makeCache(1));
+  optimisers::NloptRefinementOptions no;
+  no.max_evaluations = 120;
+  optimisers::CeresRefinementOptions co;
+  co.max_iterations = 3;
+  for (int which = 0; which < 2; ++which) {
+    SCOPED_TRACE(which == 0 ? "nlopt" : "ceres");
+    std::vector<Grasp> a = seeds, b = seeds;
+    if (which == 0) {
+      optimisers::NloptRefinement(no).optimise(with_lists, a, 1);
+      optimisers::NloptRefinement(no).optimise(no_lists, b, 1);
+    } else {
+      optimisers::CeresRefinement(co).optimise(with_lists, a, 1);
+      optimisers::CeresRefinement(co).optimise(no_lists, b, 1);
+    }
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].id, b[i].id);
+      EXPECT_EQ(a[i].log_likelihood, b[i].log_likelihood) << i;
+      EXPECT_EQ(a[i].joints, b[i].joints) << i;
+      EXPECT_EQ(a[i].wrist.p, b[i].wrist.p) << i;
+      moved += a[i].joints != seeds[i].joints;
+    }
+    EXPECT_GT(moved, a.size() / 2) << "the refinement should move most candidates";
+  }
 }
