@@ -25,21 +25,41 @@ namespace {
 // that type (lists of another type's densities would index the wrong kernels).
 class ContactCache : public ExpertCache {
  public:
-  ContactCache(std::size_t slots, std::size_t per_slot) : per_slot_(per_slot), types_(slots, -1), hoods_(slots * per_slot) {}
+  // At most kBudget kernel indices in all (256 MiB), an equal share per slot: a new list that
+  // would take its slot over the share is not kept (its pose has the plain search's value from
+  // the walk that made it; the next pose walks again), so the memory stays bounded whatever K_Q
+  // and the number of slots. Per slot, so what is kept does not depend on the threads.
+  static constexpr std::size_t kBudget = std::size_t(64) << 20;
+  ContactCache(std::size_t slots, std::size_t per_slot)
+      : per_slot_(per_slot), share_(kBudget / std::max<std::size_t>(1, slots)), types_(slots, -1), used_(slots, 0),
+        hoods_(slots * per_slot) {}
+  // Call with the size h held before it was remade: drops h if its slot is now over its share.
+  void bound(std::size_t slot, QueryDensity::Neighbourhood& h, std::size_t before) {
+    used_[slot] += h.kernels.size() - before;
+    if (used_[slot] <= share_) return;
+    used_[slot] -= h.kernels.size();
+    std::vector<std::uint32_t>().swap(h.kernels);
+    h.radius2 = -1.0;
+  }
   // The lists of `slot` for grasp type `type`, emptied if the slot last held another type.
   QueryDensity::Neighbourhood* slot(std::size_t slot, int type) {
     if (slot >= types_.size()) throw InternalError("contact expert: cache slot out of range");
     QueryDensity::Neighbourhood* h = &hoods_[slot * per_slot_];
     if (types_[slot] != type) {
-      for (std::size_t i = 0; i < per_slot_; ++i) h[i].radius2 = -1.0;
+      for (std::size_t i = 0; i < per_slot_; ++i) {
+        h[i].radius2 = -1.0;
+        std::vector<std::uint32_t>().swap(h[i].kernels);
+      }
+      used_[slot] = 0;
       types_[slot] = type;
     }
     return h;
   }
 
  private:
-  std::size_t per_slot_;
+  std::size_t per_slot_, share_;
   std::vector<int> types_;
+  std::vector<std::size_t> used_;  // per slot: kernel indices held by its lists
   std::vector<QueryDensity::Neighbourhood> hoods_;
 };
 
@@ -102,9 +122,16 @@ class PreparedContact : public PreparedExpert {
         const Pose& p = b.link_poses[k * links_ + link];
         double v;
         if (cache) {
-          QueryDensity::Neighbourhood& h = cache->slot(b.first_slot + k, b.type)[i];
+          const std::size_t slot = b.first_slot + k;
+          QueryDensity::Neighbourhood& h = cache->slot(slot, b.type)[i];
           // = logDensity(p), bit for bit, whether the list covers p or is made around it.
-          v = dens[i].covers(h, p) ? dens[i].logDensityIn(h, p) : dens[i].neighbourhood(p, reach_, turn_, h);
+          if (dens[i].covers(h, p)) {
+            v = dens[i].logDensityIn(h, p);
+          } else {
+            const std::size_t before = h.kernels.size();
+            v = dens[i].neighbourhood(p, reach_, turn_, h);
+            cache->bound(slot, h, before);
+          }
         } else {
           v = reference ? dens[i].logDensityReference(p, cap_)
               : leaves_ > 0 ? dens[i].logDensityBounded(p, cap_, leaves_)
