@@ -133,12 +133,13 @@ void queryDensityRealBounded(benchmark::State& st) {
   st.counters["exact_share"] = exact / count;
 }
 // Neighbour lists (QueryDensity::Neighbourhood) on the same densities and poses, reach range(0)
-// mm and 0.4 rad: "gather" times making a list around a pose, "in_hood" the evaluation at a pose
-// moved by half the reach (and 0.2 rad) from the list's anchor, the case an annealing proposal
+// mm and 0.3 rad (the contact expert's default turn): "gather" times making a list around a pose (and
+// the value there), "in_hood" the evaluation at a pose
+// moved by half the reach (and 0.15 rad) from the list's anchor, the case an annealing proposal
 // hits; counter "listed": the kernels per list.
 void queryDensityRealHood(benchmark::State& st, bool gather) {
   const RealDensities& r = realDensities();
-  const double reach = 1e-3 * static_cast<double>(st.range(0)), turn = 0.4;
+  const double reach = 1e-3 * static_cast<double>(st.range(0)), turn = 0.3;
   std::vector<std::vector<QueryDensity::Neighbourhood>> hoods(r.densities.size());
   std::vector<std::vector<Pose>> moved(r.densities.size());
   Rng rng(11);
@@ -148,7 +149,7 @@ void queryDensityRealHood(benchmark::State& st, bool gather) {
       hoods[d].emplace_back();
       r.densities[d].neighbourhood(x, reach, turn, hoods[d].back());
       listed += static_cast<double>(hoods[d].back().kernels.size()), count += 1.0;
-      Pose y(x.p + 0.5 * reach * rng.unitVector(), (x.q * Quat(Eigen::AngleAxisd(0.2, rng.unitVector()))).normalized());
+      Pose y(x.p + 0.5 * reach * rng.unitVector(), (x.q * Quat(Eigen::AngleAxisd(0.15, rng.unitVector()))).normalized());
       if (!r.densities[d].covers(hoods[d].back(), y)) throw std::runtime_error("bench: moved pose not covered");
       moved[d].push_back(y);
     }
@@ -226,8 +227,8 @@ BENCHMARK_CAPTURE(queryDensity, index_cap20, false)
     ->Args({500, 8, 20})->Args({2000, 8, 20})->Args({5000, 8, 20})->Args({20000, 8, 20});
 BENCHMARK_CAPTURE(queryDensityReal, index, false);
 BENCHMARK_CAPTURE(queryDensityReal, brute_force, true);
-BENCHMARK_CAPTURE(queryDensityRealHood, gather, true)->Arg(0)->Arg(5)->Arg(10)->Arg(20);
-BENCHMARK_CAPTURE(queryDensityRealHood, in_hood, false)->Arg(0)->Arg(5)->Arg(10)->Arg(20);
+BENCHMARK_CAPTURE(queryDensityRealHood, gather, true)->Arg(0)->Arg(10)->Arg(30);
+BENCHMARK_CAPTURE(queryDensityRealHood, in_hood, false)->Arg(0)->Arg(10)->Arg(30);
 BENCHMARK(queryDensityRealBounded)->Args({4, 0})->Args({8, 0})->Args({16, 0})->Args({32, 0})->Args({8, 10})->Args({16, 10});
 BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
