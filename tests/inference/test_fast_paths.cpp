@@ -638,6 +638,10 @@ TEST(ObjectiveFast, NeighbourListsAnnealIdentically) {
   t.objective.evaluateLikelihood(g);
   const auto cache = t.objective.makeCache(10);
   EXPECT_THROW(t.objective.evaluateLikelihoodAbove(g, std::vector<double>(20), std::vector<char>(20), *cache), InternalError);
+  // Another objective's cache (its lists index that scene's densities) is refused too.
+  const Objective other(t.scene, f.experts, f.options.objective);
+  const auto foreign = other.makeCache(20);
+  EXPECT_THROW(t.objective.evaluateLikelihoodAbove(g, std::vector<double>(20), std::vector<char>(20), *foreign), InternalError);
 }
 
 namespace {

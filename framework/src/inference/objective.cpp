@@ -210,6 +210,7 @@ void Objective::evaluateSelectionReference(std::vector<Grasp>& grasps) const { e
 
 std::unique_ptr<Objective::Cache> Objective::makeCache(std::size_t slots) const {
   auto c = std::make_unique<Cache>();
+  c->owner_ = this;
   c->slots_ = slots;
   for (const auto& p : prepared_) c->experts_.push_back(p->makeCache(slots));
   return c;
@@ -219,7 +220,7 @@ void Objective::evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::v
                                         const std::vector<char>& table_rejects, Cache& cache) const {
   if (floors.size() != grasps.size() || table_rejects.size() != grasps.size())
     throw InternalError("objective: evaluateLikelihoodAbove needs one floor and one table flag per grasp");
-  if (grasps.size() > cache.slots_ || cache.experts_.size() != prepared_.size())
+  if (grasps.size() > cache.slots_ || cache.owner_ != this)
     throw InternalError("objective: the cache has fewer slots than grasps, or is another objective's");
   evaluateRange(grasps, 0, grasps.size(), Mode::Likelihood, floors.data(), table_rejects.data(), &cache);
 }

@@ -46,6 +46,7 @@ class Objective {
     std::size_t slots() const { return slots_; }
    private:
     friend class Objective;
+    const Objective* owner_ = nullptr;
     std::size_t slots_ = 0;
     std::vector<std::unique_ptr<ExpertCache>> experts_;  // per expert; null where it keeps none
   };
