@@ -17,6 +17,8 @@ void ContactExpertOptions::validate() const {
     throw InputError("contact expert 'neighbourhood_reach': must be in [0, 1] m");
   if (!(neighbourhood_turn >= 0 && neighbourhood_turn <= M_PI))
     throw InputError("contact expert 'neighbourhood_turn': must be in [0, pi] rad");
+  if (neighbourhood_budget < 0 || neighbourhood_budget > (std::int64_t(1) << 31))
+    throw InputError("contact expert 'neighbourhood_budget': must be in [0, 2^31] kernel indices");
 }
 
 namespace {
@@ -25,14 +27,17 @@ namespace {
 // that type (lists of another type's densities would index the wrong kernels).
 class ContactCache : public ExpertCache {
  public:
-  // At most kBudget kernel indices in all (256 MiB), an equal share per slot: a new list that
-  // would take its slot over the share is not kept (its pose has the plain search's value from
-  // the walk that made it; the next pose walks again), so the memory stays bounded whatever K_Q
-  // and the number of slots. Per slot, so what is kept does not depend on the threads.
-  static constexpr std::size_t kBudget = std::size_t(64) << 20;
-  ContactCache(std::size_t slots, std::size_t per_slot)
-      : per_slot_(per_slot), share_(kBudget / std::max<std::size_t>(1, slots)), types_(slots, -1), used_(slots, 0),
-        hoods_(slots * per_slot) {}
+  // At most `budget` kernel indices in all (default 64 Mi, 256 MiB), an equal share per slot: a
+  // new list that would take its slot over the share is not kept (its pose has the plain
+  // search's value from the walk that made it; the next pose walks again), so the memory stays
+  // bounded whatever K_Q and the number of slots. Per slot, so what is kept does not depend on
+  // the threads.
+  ContactCache(std::size_t slots, std::size_t per_slot, std::size_t budget)
+      : per_slot_(per_slot), share_(budget / std::max<std::size_t>(1, slots)), types_(slots, -1), used_(slots, 0),
+        full_(slots, 0), hoods_(slots * per_slot) {}
+  // True once a list of the slot was dropped for want of room: from then on a pose its lists do
+  // not cover gets the plain search (the same value), not a list that would be dropped again.
+  bool full(std::size_t slot) const { return full_[slot] != 0; }
   // Call with the size h held before it was remade: drops h if its slot is now over its share.
   void bound(std::size_t slot, QueryDensity::Neighbourhood& h, std::size_t before) {
     used_[slot] += h.kernels.size() - before;
@@ -40,6 +45,7 @@ class ContactCache : public ExpertCache {
     used_[slot] -= h.kernels.size();
     std::vector<std::uint32_t>().swap(h.kernels);
     h.radius2 = -1.0;
+    full_[slot] = 1;
   }
   // The lists of `slot` for grasp type `type`, emptied if the slot last held another type.
   QueryDensity::Neighbourhood* slot(std::size_t slot, int type) {
@@ -51,6 +57,7 @@ class ContactCache : public ExpertCache {
         std::vector<std::uint32_t>().swap(h[i].kernels);
       }
       used_[slot] = 0;
+      full_[slot] = 0;
       types_[slot] = type;
     }
     return h;
@@ -60,13 +67,15 @@ class ContactCache : public ExpertCache {
   std::size_t per_slot_, share_;
   std::vector<int> types_;
   std::vector<std::size_t> used_;  // per slot: kernel indices held by its lists
+  std::vector<char> full_;         // per slot: a list was dropped (see full())
   std::vector<QueryDensity::Neighbourhood> hoods_;
 };
 
 class PreparedContact : public PreparedExpert {
  public:
   PreparedContact(const PlanningScene& scene, ContactExpertOptions o)
-      : scene_(scene), cap_(o.max_neighbours), leaves_(o.max_leaves), reach_(o.neighbourhood_reach), turn_(o.neighbourhood_turn) {
+      : scene_(scene), cap_(o.max_neighbours), leaves_(o.max_leaves), reach_(o.neighbourhood_reach), turn_(o.neighbourhood_turn),
+        budget_(static_cast<std::size_t>(o.neighbourhood_budget)) {
     for (const auto& type : scene.densities) {
       double mx = 0.0;
       for (const auto& q : type) mx = std::max(mx, q.rawWeightSum());
@@ -87,7 +96,7 @@ class PreparedContact : public PreparedExpert {
   void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override { run(b, out, false, floors); }
   std::unique_ptr<ExpertCache> makeCache(std::size_t slots) const override {
     if (reach_ <= 0.0 || cap_ != 0 || leaves_ != 0) return nullptr;  // lists serve the exact, uncapped search
-    return std::make_unique<ContactCache>(slots, static_cast<std::size_t>(scene_.maxDensities()));
+    return std::make_unique<ContactCache>(slots, static_cast<std::size_t>(scene_.maxDensities()), budget_);
   }
 
  private:
@@ -127,6 +136,8 @@ class PreparedContact : public PreparedExpert {
           // = logDensity(p), bit for bit, whether the list covers p or is made around it.
           if (dens[i].covers(h, p)) {
             v = dens[i].logDensityIn(h, p);
+          } else if (cache->full(slot)) {
+            v = dens[i].logDensity(p);
           } else {
             const std::size_t before = h.kernels.size();
             v = dens[i].neighbourhood(p, reach_, turn_, h);
@@ -148,6 +159,7 @@ class PreparedContact : public PreparedExpert {
   int cap_ = 0;
   int leaves_ = 0;
   double reach_ = 0.0, turn_ = 0.0;
+  std::size_t budget_ = 0;
 };
 
 }  // namespace

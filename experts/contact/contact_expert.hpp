@@ -1,6 +1,8 @@
 // The contact expert: L_Q(h) = prod_i Q_i(k_i^for(h)), the query densities of a grasp type
 // evaluated at the poses of their links (Eq. 21, 23).
 #pragma once
+#include <cstdint>
+
 #include "poegrasp/expert/expert.hpp"
 
 namespace poegrasp::experts {
@@ -27,6 +29,9 @@ struct ContactExpertOptions {
   /// and max_leaves = 0.
   double neighbourhood_reach = 0.03;  ///< m, [0, 1]
   double neighbourhood_turn = 0.3;   ///< rad, [0, pi]
+  /// The lists' memory: at most this many kernel indices (4 bytes each) over all slots, an equal
+  /// share per slot; a list that would take its slot over its share is not kept. [0, 2^31]
+  std::int64_t neighbourhood_budget = std::int64_t(64) << 20;
   void validate() const;
 };
 

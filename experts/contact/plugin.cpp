@@ -15,6 +15,8 @@ poegrasp::ParamSchema schema() {
       .withDoc("m: each link of an annealing candidate keeps the kernels within reach of poses this near (faster, same values); 0: off");
   s.addDouble("neighbourhood_turn", 0.3).range(0.0, M_PI)
       .withDoc("rad: the rotation those neighbour lists allow for");
+  s.addInt("neighbourhood_budget", std::int64_t(64) << 20).range(0, 2147483648.0)
+      .withDoc("the neighbour lists' memory: at most this many kernel indices (4 bytes each), an equal share per candidate");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
@@ -24,6 +26,7 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.max_leaves = static_cast<int>(p.getInt("max_leaves"));
   o.neighbourhood_reach = p.getDouble("neighbourhood_reach");
   o.neighbourhood_turn = p.getDouble("neighbourhood_turn");
+  o.neighbourhood_budget = p.getInt("neighbourhood_budget");
   return std::make_shared<poegrasp::experts::ContactExpert>(o);
 }
 }  // namespace

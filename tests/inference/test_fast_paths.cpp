@@ -606,6 +606,8 @@ TEST(ObjectiveFast, NeighbourListsAnnealIdentically) {
   experts::ContactExpertOptions small;  // lists that miss often: remade around many proposals
   small.neighbourhood_reach = 0.002;
   small.neighbourhood_turn = 0.02;
+  experts::ContactExpertOptions tight;  // a memory budget that drops most lists
+  tight.neighbourhood_budget = 100 * 1000;  // 333-667 indices a slot: a few lists each
   const TwoThreadObjective t(f);
   std::vector<Grasp> seeds = t.planner.seedGrasps(t.scene, 600, 6);
   optimisers::SimulatedAnnealingOptions so;
@@ -615,7 +617,7 @@ TEST(ObjectiveFast, NeighbourListsAnnealIdentically) {
   const optimisers::SimulatedAnnealing sa(so);
   std::vector<Grasp> with = seeds;
   sa.optimise(t.objective, with, 91);
-  for (const auto& o : {off, small}) {
+  for (const auto& o : {off, small, tight}) {
     for (int threads : {1, 2}) {
       const std::vector<std::shared_ptr<const Expert>> ex{std::make_shared<experts::ContactExpert>(o), f.experts[1], f.experts[2]};
       ObjectiveOptions oo = f.options.objective;
