@@ -472,6 +472,17 @@ TEST(ObjectiveFast, IdenticalWithOneAndTwoThreads) {
 namespace {
 // The fixture's planner, its scene (seed 3) and an objective on 2 threads. Not copyable: the
 // objective refers to the scene.
+// Two optimiser outputs are the same grasps, in the same order, bit for bit.
+void expectSameGrasps(const std::vector<Grasp>& a, const std::vector<Grasp>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].id, b[i].id) << i;
+    EXPECT_EQ(a[i].log_normalised, b[i].log_normalised);
+    EXPECT_EQ((a[i].wrist.p - b[i].wrist.p).norm(), 0.0);
+    EXPECT_EQ((a[i].joints - b[i].joints).norm(), 0.0);
+  }
+}
+
 struct TwoThreadObjective {
   static ObjectiveOptions twoThreads(ObjectiveOptions o) {
     o.threads = 2;
@@ -588,13 +599,7 @@ TEST(ObjectiveFast, BoundedAcceptanceAnnealsIdentically) {
   const optimisers::SimulatedAnnealing full(so);
   fast.optimise(objective, a, 91);
   full.optimise(objective, b, 91);
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].id, b[i].id) << i;
-    EXPECT_EQ(a[i].log_normalised, b[i].log_normalised);
-    EXPECT_EQ((a[i].wrist.p - b[i].wrist.p).norm(), 0.0);
-    EXPECT_EQ((a[i].joints - b[i].joints).norm(), 0.0);
-  }
+  expectSameGrasps(a, b);
 }
 
 // The contact expert's neighbour lists change the cost of annealing, not its steps: the same
@@ -626,13 +631,7 @@ TEST(ObjectiveFast, NeighbourListsAnnealIdentically) {
       EXPECT_EQ(objective.makeCache(10)->slots(), 10u);
       std::vector<Grasp> g = seeds;
       sa.optimise(objective, g, 91);
-      ASSERT_EQ(g.size(), with.size());
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        ASSERT_EQ(g[i].id, with[i].id) << i;
-        EXPECT_EQ(g[i].log_normalised, with[i].log_normalised);
-        EXPECT_EQ((g[i].wrist.p - with[i].wrist.p).norm(), 0.0);
-        EXPECT_EQ((g[i].joints - with[i].joints).norm(), 0.0);
-      }
+      expectSameGrasps(g, with);
     }
   }
   // A cache too small for the batch is refused, not overrun.

@@ -201,9 +201,7 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
 void Objective::evaluateLikelihood(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Likelihood); }
 void Objective::evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
                                         const std::vector<char>& table_rejects) const {
-  if (floors.size() != grasps.size() || table_rejects.size() != grasps.size())
-    throw InternalError("objective: evaluateLikelihoodAbove needs one floor and one table flag per grasp");
-  evaluateRange(grasps, 0, grasps.size(), Mode::Likelihood, floors.data(), table_rejects.data());
+  likelihoodAbove(grasps, floors, table_rejects, nullptr);
 }
 void Objective::evaluateSelection(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Selection); }
 void Objective::evaluateSelectionReference(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::SelectionReference); }
@@ -218,11 +216,16 @@ std::unique_ptr<Objective::Cache> Objective::makeCache(std::size_t slots) const 
 
 void Objective::evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
                                         const std::vector<char>& table_rejects, Cache& cache) const {
+  likelihoodAbove(grasps, floors, table_rejects, &cache);
+}
+
+void Objective::likelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
+                                const std::vector<char>& table_rejects, Cache* cache) const {
   if (floors.size() != grasps.size() || table_rejects.size() != grasps.size())
     throw InternalError("objective: evaluateLikelihoodAbove needs one floor and one table flag per grasp");
-  if (grasps.size() > cache.slots_ || cache.owner_ != this)
+  if (cache && (grasps.size() > cache->slots_ || cache->owner_ != this))
     throw InternalError("objective: the cache has fewer slots than grasps, or is another objective's");
-  evaluateRange(grasps, 0, grasps.size(), Mode::Likelihood, floors.data(), table_rejects.data(), &cache);
+  evaluateRange(grasps, 0, grasps.size(), Mode::Likelihood, floors.data(), table_rejects.data(), cache);
 }
 
 std::size_t Objective::selectTop(std::vector<Grasp>& grasps, std::size_t keep) const {

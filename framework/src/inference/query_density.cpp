@@ -253,6 +253,23 @@ inline void QueryDensity::pushChildren(const Node& n, const double* s, double a,
   if (near.bound <= limit) stack[top++] = near;
 }
 
+template <class Leaf>
+inline void QueryDensity::walkInOrder(const double* s, double a, double limit, Leaf&& leaf) const {
+  StackEntry stack[kStackSize];
+  int top = 0;
+  if (lowerBound(nodes_[0], s, a) <= limit) stack[top++] = {0, 0.0};
+  while (top > 0) {
+    const Node& n = nodes_[static_cast<std::size_t>(stack[--top].node)];
+    if (n.left < 0) {
+      leaf(n);
+      continue;
+    }
+    const std::int32_t l = n.left;
+    if (lowerBound(nodes_[static_cast<std::size_t>(l) + 1], s, a) <= limit) stack[top++] = {l + 1, 0.0};
+    if (lowerBound(nodes_[static_cast<std::size_t>(l)], s, a) <= limit) stack[top++] = {l, 0.0};
+  }
+}
+
 namespace {
 // The sum of e^{x_i} over a run of exponents, added in order: the exps first (a loop that
 // vectorises: expNonPositive has no branches), then the sequential sum (floating-point sums
@@ -342,31 +359,22 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensity(const Pose& pose, int cap) c
   const Vec3 rel = pose.p - origin_;
   const double r[7] = {rel.x(), rel.y(), rel.z(), s[3], s[4], s[5], s[6]};
   const double ax2 = a * rel.squaredNorm();
+  if (cap <= 0) {
+    // Left child first (no threshold shrinks here, so the order costs nothing): the terms are
+    // added in ascending tree position, the order logDensityIn adds them in too.
+    AllWithin acc;
+    walkInOrder(s, a, cutoff_ + kSlack, [&](const Node& n) {
+      double d2[kLeafSize];
+      leafDistances(n, r, ax2, d2);
+      acc.add(&lw_[n.begin], d2, n.end - n.begin, cutoff_);
+    });
+    return finish(acc.total());
+  }
   StackEntry stack[kStackSize];
   int top = 0;
   const double root_bound = lowerBound(nodes_[0], s, a);
   if (root_bound > cutoff_ + kSlack) return floor_log_;
   stack[top++] = {0, root_bound};
-  if (cap <= 0) {
-    AllWithin acc;
-    const double limit = cutoff_ + kSlack;
-    // Left child first (no threshold shrinks here, so the order costs nothing): the leaves are
-    // visited in the tree's order and the terms added in ascending tree position, the order
-    // logDensityIn adds them in too.
-    while (top > 0) {
-      const Node& n = nodes_[static_cast<std::size_t>(stack[--top].node)];
-      if (n.left < 0) {
-        double d2[kLeafSize];
-        leafDistances(n, r, ax2, d2);
-        acc.add(&lw_[n.begin], d2, n.end - n.begin, cutoff_);
-        continue;
-      }
-      const std::int32_t l = n.left;
-      if (lowerBound(nodes_[static_cast<std::size_t>(l) + 1], s, a) <= limit) stack[top++] = {l + 1, 0.0};
-      if (lowerBound(nodes_[static_cast<std::size_t>(l)], s, a) <= limit) stack[top++] = {l, 0.0};
-    }
-    return finish(acc.total());
-  }
   // Capped: the threshold shrinks to the k-th nearest distance found so far (NearestK).
   const auto by_distance = [this](const Neighbour& x, const Neighbour& y) {
     return x.d2 < y.d2 || (x.d2 == y.d2 && order_[x.j] < order_[y.j]);
@@ -412,17 +420,7 @@ POEGRASP_HOT_CLONES double QueryDensity::neighbourhood(const Pose& anchor, doubl
   const double r[7] = {rel.x(), rel.y(), rel.z(), s[3], s[4], s[5], s[6]};
   const double ax2 = a * rel.squaredNorm();
   AllWithin acc;
-  StackEntry stack[kStackSize];
-  int top = 0;
-  if (lowerBound(nodes_[0], s, a) <= list_limit) stack[top++] = {0, 0.0};
-  while (top > 0) {
-    const Node& n = nodes_[static_cast<std::size_t>(stack[--top].node)];
-    if (n.left >= 0) {
-      const std::int32_t l = n.left;
-      if (lowerBound(nodes_[static_cast<std::size_t>(l) + 1], s, a) <= list_limit) stack[top++] = {l + 1, 0.0};
-      if (lowerBound(nodes_[static_cast<std::size_t>(l)], s, a) <= list_limit) stack[top++] = {l, 0.0};
-      continue;
-    }
+  walkInOrder(s, a, list_limit, [&](const Node& n) {
     const std::uint32_t m = n.end - n.begin;
     double d2[kLeafSize];
     leafDistances(n, r, ax2, d2);
@@ -435,7 +433,7 @@ POEGRASP_HOT_CLONES double QueryDensity::neighbourhood(const Pose& anchor, doubl
       count += d2[i] <= list_limit;
     }
     hood.kernels.resize(count);
-  }
+  });
   return finish(acc.total());
 }
 
@@ -462,6 +460,10 @@ inline void rowDistances(const double* __restrict rows, const std::uint32_t* __r
 // the eight figures of eight kernels, then the same operations in the same order lane by lane
 // (no fused multiply-adds), so the same bits. The compiler emulates the gather with scalar loads
 // (4.3 ns a kernel); this is one load a kernel.
+// GCC 12's avx512fintrin.h passes _mm512_undefined_pd() as the unpacks' masked-off source, which
+// -Wmaybe-uninitialized reports inside the header; nothing here is read uninitialised.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 __attribute__((target("avx512f"))) void rowDistances512(const double* rows, const std::uint32_t* js, std::uint32_t m,
                                                         const double* r, double ax2, double* d2) {
   const __m512i ia = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), ib = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
@@ -494,6 +496,7 @@ __attribute__((target("avx512f"))) void rowDistances512(const double* rows, cons
   }
   rowDistances(rows, js, i, m, r, ax2, d2);
 }
+#pragma GCC diagnostic pop
 #else
 inline void rowDistances512(const double* rows, const std::uint32_t* js, std::uint32_t m, const double* r, double ax2,
                             double* d2) {

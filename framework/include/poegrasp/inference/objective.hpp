@@ -89,6 +89,9 @@ class Objective {
   void evaluate(std::vector<Grasp>& grasps, Mode mode) const;
   void evaluateRange(std::vector<Grasp>& grasps, std::size_t begin, std::size_t end, Mode mode,
                      const double* floors = nullptr, const char* table_rejects = nullptr, Cache* cache = nullptr) const;
+  /// Both evaluateLikelihoodAbove: the arguments checked, then evaluateRange (cache may be null).
+  void likelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
+                       const std::vector<char>& table_rejects, Cache* cache) const;
   /// Any link vertex below the table? With use_spheres, a link whose sphere is above it is skipped.
   bool tableTest(const Pose* link_poses, bool use_spheres) const;
   /// log ||L^g|| of g with log_collision taken as `collision`.

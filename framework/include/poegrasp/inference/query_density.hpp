@@ -151,6 +151,10 @@ class QueryDensity {
   };
   void leafDistances(const Node& n, const double* r, double ax2, double* d2) const;
   void pushChildren(const Node& n, const double* s, double a, double limit, StackEntry* stack, int& top) const;
+  // Depth first, left to right, over the nodes whose bound is within limit; leaf(n) for each leaf
+  // reached, so leaves come in tree order (the order of the uncapped sums). Defined in the .cpp.
+  template <class Leaf>
+  void walkInOrder(const double* s, double a, double limit, Leaf&& leaf) const;
 };
 
 /// Alg. 1: K_Q samples (v, r) ~ O, u ~ M_i(u | r), weight M_i(r), s = v o u. Deterministic for a
