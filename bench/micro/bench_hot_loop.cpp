@@ -1,6 +1,6 @@
 // Google Benchmark micro-benchmarks of the hot loop of Eq. 23 (issue 7): query density
-// evaluation (index and brute force), configuration density (ball tree and brute force) and the
-// contact model marginal of Alg. 1. Synthetic inputs of the paper's sizes (K_Q = 5000 on an
+// evaluation (index and brute force), configuration density (ball tree and brute force), the
+// collision expert of Eq. 24-25 (grid and brute force) and the contact model marginal of Alg. 1. Synthetic inputs of the paper's sizes (K_Q = 5000 on an
 // object-sized shell, K_C = 1000 in 20 joints).
 #include <benchmark/benchmark.h>
 
@@ -13,6 +13,8 @@
 #include "poegrasp/inference/query_density.hpp"
 #include "poegrasp/learning/configuration_model.hpp"
 #include "poegrasp/learning/contact_model.hpp"
+#include "poegrasp/inference/planner.hpp"
+#include "experts/collision/collision_expert.hpp"
 
 using namespace poegrasp;
 
@@ -167,6 +169,67 @@ void queryDensityRealHood(benchmark::State& st, bool gather) {
   st.SetItemsProcessed(static_cast<std::int64_t>(n));
   st.counters["listed"] = listed / count;
 }
+// The collision expert (Eq. 24-25 with the original's four approach checks) on the seed grasps
+// of the one-view mug scene, all five types (what a selection step evaluates): time per grasp.
+// "grid" is the expert's fast path, "brute_force" its reference (every feature, on every 50th grasp).
+struct CollisionBench {
+  std::shared_ptr<const Hand> hand;
+  PlanningScene scene;
+  std::shared_ptr<const PreparedExpert> expert;
+  std::vector<Grasp> grasps;  // grouped by type
+  std::vector<Pose> poses;    // their link poses, grasp-major
+};
+const CollisionBench& collisionBench() {
+  static const CollisionBench c = [] {
+    CollisionBench out;
+    out.hand = loadUrdfHand(defaultHandUrdfPath());
+    std::vector<Demonstration> demos;
+    for (const auto& p : shippedDemonstrationPaths()) demos.push_back(loadDemonstration(p, out.hand->description().numJoints()));
+    auto model = std::make_shared<const ModelFile>(learnModel(*out.hand, demos, LearningOptions{}, FeatureOptions{}));
+    ScanOptions so;
+    so.views = 1;
+    const ScanResult scan = scanMesh(loadObjectDir(std::string(POEGRASP_SOURCE_DIR) + "/../shared/data/objects/ycb/025_mug").mesh, 0.0, so, 1);
+    const FeatureCloud features = computeFeatures(scan.cloud, FeatureOptions{}, 1);
+    auto collision = std::make_shared<experts::CollisionExpert>();
+    const Planner planner(out.hand, {collision}, {}, PlannerOptions{});
+    out.scene = planner.buildScene(model, features, 1);
+    out.grasps = planner.seedGrasps(out.scene, 2000, 2);
+    std::stable_sort(out.grasps.begin(), out.grasps.end(), [](const Grasp& a, const Grasp& b) { return a.type < b.type; });
+    std::vector<Pose> one;
+    for (const Grasp& g : out.grasps) {
+      out.hand->forwardKinematics(g.wrist, g.joints, one);
+      out.poses.insert(out.poses.end(), one.begin(), one.end());
+    }
+    out.expert = collision->prepare(out.scene);
+    return out;
+  }();
+  return c;
+}
+void collisionExpert(benchmark::State& st, bool reference) {
+  const CollisionBench& c = collisionBench();
+  const std::size_t links = static_cast<std::size_t>(c.hand->description().numLinks());
+  // Batches of up to 64 grasps of one type, as the objective hands them over (the brute force:
+  // one grasp in 50).
+  const std::size_t stride = reference ? 50 : 1, batch_size = reference ? 1 : 64;
+  std::vector<double> out(c.grasps.size());
+  std::size_t n = 0;
+  for (auto _ : st) {
+    for (std::size_t k = 0; k < c.grasps.size(); k += stride) {
+      std::size_t m = 1;
+      while (m < batch_size && k + m < c.grasps.size() && c.grasps[k + m].type == c.grasps[k].type) ++m;
+      ExpertBatch batch{c.grasps[k].type, &c.grasps[k], m, c.poses.data() + k * links};
+      if (reference) c.expert->evaluateReference(batch, out.data() + k);
+      else c.expert->evaluate(batch, out.data() + k);
+      n += m;
+      k += m - 1;
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(n));
+  std::size_t penetrating = 0;
+  for (std::size_t k = 0; k < c.grasps.size(); k += stride) penetrating += out[k] < 0.0;
+  st.counters["penetrating_share"] = static_cast<double>(penetrating) / static_cast<double>((c.grasps.size() + stride - 1) / stride);
+}
 ConfigurationModel configModel() {
   Rng rng(5);
   Eigen::VectorXd a(20), b(20);
@@ -231,6 +294,8 @@ BENCHMARK_CAPTURE(queryDensityRealHood, gather, true)->Arg(0)->Arg(10)->Arg(30);
 BENCHMARK_CAPTURE(queryDensityRealHood, in_hood, false)->Arg(0)->Arg(10)->Arg(30);
 BENCHMARK(queryDensityRealBounded)->Args({4, 0})->Args({8, 0})->Args({16, 0})->Args({32, 0})->Args({8, 10})->Args({16, 10});
 BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
+BENCHMARK_CAPTURE(collisionExpert, grid, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(collisionExpert, brute_force, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);
 BENCHMARK_CAPTURE(marginal, fast, false)->Arg(1000);

@@ -122,9 +122,14 @@ class NearestGrid {
               }
           const double keep = std::min(d0 + 2.0 * e, big);
           const std::size_t before = ids_.size();
+          // Nearest to the cell's centre first (ties by id), so that a search can stop once the
+          // rest are provably farther than the best found (nearest()).
+          std::sort(near.begin(), near.end());
           for (const auto& [d, id] : near)
-            if (d <= keep) ids_.push_back(id);
-          std::sort(ids_.begin() + static_cast<std::ptrdiff_t>(before), ids_.end());
+            if (d <= keep) {
+              ids_.push_back(id);
+              dc_.push_back(d);
+            }
           start_[index(i, j, k) + 1] = static_cast<std::uint32_t>(ids_.size());
           // The largest depth behind any listed feature's tangent plane over the cell (linear
           // in x: the 8 corners bound it); -inf for an empty list.
@@ -135,39 +140,40 @@ class NearestGrid {
               bound = std::max(bound, depthBehind(f[ids_[t]], normals[ids_[t]], x));
             }
           bound_.push_back(bound);
+          centres_.push_back(c);
         }
     pts_.resize(ids_.size());
     for (std::size_t t = 0; t < ids_.size(); ++t) pts_[t] = f[ids_[t]].p;
   }
-  // True where no point of x's cell can be deeper than -inflation behind the tangent plane of
-  // its nearest feature (the depth is linear in x, so the cell's 8 corners bound it), or x is
-  // outside the grid: nothing to look for. The margin keeps rounding from ever skipping a
-  // point whose reference depth would count.
-  bool isFree(const Vec3& x, double inflation) const {
-    long c[3];
-    for (int a = 0; a < 3; ++a) {
-      const double cf = std::floor((x[a] - lo_[a]) * inv_);
-      if (!(cf >= 0.0 && cf < static_cast<double>(n_[a]))) return true;
-      c[a] = static_cast<long>(cf);
-    }
-    return bound_[index(c[0], c[1], c[2])] + inflation < -1e-9;
-  }
-  // Nearest feature strictly within r of x (ties to the smaller id); -1 if none.
-  long nearest(const Vec3& x) const {
+  // The cell of x (index()), or -1 outside the grid (or NaN).
+  long cellOf(const Vec3& x) const {
     long c[3];
     for (int a = 0; a < 3; ++a) {
       const double cf = std::floor((x[a] - lo_[a]) * inv_);
       if (!(cf >= 0.0 && cf < static_cast<double>(n_[a]))) return -1;  // outside the grid (or NaN)
       c[a] = static_cast<long>(cf);
     }
-    const std::size_t cell = index(c[0], c[1], c[2]);
-    double best = r_ * r_;
+    return static_cast<long>(index(c[0], c[1], c[2]));
+  }
+  // The largest depth any point of the cell can have behind the tangent plane of its nearest
+  // feature (the depth is linear in x, so the cell's 8 corners bound it, over every listed feature).
+  double bound(long cell) const { return bound_[static_cast<std::size_t>(cell)]; }
+  // Nearest feature strictly within r of x in x's cell (ties to the smaller id); -1 if none. The
+  // list is sorted by distance from the cell's centre c, and |f - x| >= |f - c| - |x - c|, so
+  // once that exceeds the best distance found (with a margin over rounding), no later feature
+  // can be nearer or tie.
+  long nearest(long cell, const Vec3& x) const {
+    const std::size_t k = static_cast<std::size_t>(cell);
+    const double ex = (x - centres_[k]).norm() + 1e-12;
+    double best = r_ * r_, reach = r_ + ex;
     long arg = -1;
-    for (std::uint32_t t = start_[cell]; t < start_[cell + 1]; ++t) {
+    for (std::uint32_t t = start_[k]; t < start_[k + 1]; ++t) {
+      if (dc_[t] > reach) break;
       const double d2 = (pts_[t] - x).squaredNorm();
-      if (d2 < best) {  // ids ascend within a list: the first of equal distances is the smallest id
+      if (d2 < best || (d2 == best && arg >= 0 && static_cast<long>(ids_[t]) < arg)) {
         best = d2;
         arg = ids_[t];
+        reach = std::sqrt(best) * (1.0 + 1e-12) + ex;
       }
     }
     return arg;
@@ -180,6 +186,8 @@ class NearestGrid {
   long n_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, ids_;
   std::vector<Vec3> pts_;
+  std::vector<double> dc_;     // per list entry: the feature's distance from its cell's centre
+  std::vector<Vec3> centres_;  // per cell: its centre
   std::vector<double> bound_;  // per cell (index()): the largest depth any point of it can have
 };
 
@@ -310,8 +318,11 @@ class PreparedCollision : public PreparedExpert {
             }
           }
         } else {
-          if (grid_->isFree(x, inflation)) continue;  // cannot raise the deepest (>= 0) from there
-          id = grid_->nearest(x);
+          // Nothing in x's cell can raise the deepest so far (>= 0; the margin covers the
+          // rounding of the depth against the cell's bound), or x is outside the grid.
+          const long cell = grid_->cellOf(x);
+          if (cell < 0 || grid_->bound(cell) + inflation < deepest - 1e-9) continue;
+          id = grid_->nearest(cell, x);
         }
         if (id >= 0)
           deepest = std::max(deepest, inflation + depthBehind(features_[static_cast<std::size_t>(id)],
