@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/inference/approach.hpp"
@@ -57,14 +58,15 @@ inline double depthBehind(const SurfaceFeature& f, const Vec3& n, const Vec3& x)
 // (within the search radius r) one of the features its cell lists: for a cell of centre c and
 // half-diagonal e whose nearest feature is at distance d0 from c, the nearest feature f* of any x
 // in the cell satisfies |f* - x| <= |f0 - x| <= d0 + e, hence |f* - c| <= d0 + 2e; and a feature
-// within r of x is within r + e of c. So the list {f : |f - c| <= min(d0 + 2e, r + e)} (ascending
-// ids) holds every possible answer, and scanning it with the reference's rule (strictly nearer
-// wins, ties to the smaller id, nothing at r or beyond) gives the reference's answer. Cells of
+// within r of x is within r + e of c. So the list {f : |f - c| <= min(d0 + 2e, r + e)} holds every
+// possible answer, and scanning it with the reference's rule (strictly nearer wins, ties to the
+// smaller id, nothing at r or beyond) gives the reference's answer. Cells of
 // r / 5 keep the lists short (a few tens of features on a scanned surface); points outside the
 // grid (the features' box grown by r) have no feature within r.
 class NearestGrid {
  public:
-  NearestGrid(const std::vector<SurfaceFeature>& f, const std::vector<Vec3>& normals, double r) : r_(r) {
+  NearestGrid(const std::vector<SurfaceFeature>& f, const std::vector<Vec3>& normals, double r, double max_inflation)
+      : r_(r) {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const auto& x : f) {
       lo = lo.cwiseMin(x.p);
@@ -79,13 +81,13 @@ class NearestGrid {
     inv_ = 1.0 / cell;
     for (int a = 0; a < 3; ++a) n_[a] = std::max<long>(1, static_cast<long>(std::ceil(extent[a] * inv_)));
     const double e = 0.5 * std::sqrt(3.0) * cell;
-    // Coarse bins of side r + e: the features within r + e of a cell centre lie in the 27 bins
-    // around it.
-    const double big = r + e, inv_big = 1.0 / big;
+    // Coarse bins of side (r + e) / 3: the features within r + e of a cell centre lie in the bins
+    // within 3 of its own, of which only those whose box comes within r + e are scanned.
+    const double big = r + e, bin_side = big / 3.0, inv_bin = 1.0 / bin_side, big2 = big * big * (1.0 + 1e-12);
     long m[3];
-    for (int a = 0; a < 3; ++a) m[a] = std::max<long>(1, static_cast<long>(std::ceil(extent[a] * inv_big)));
+    for (int a = 0; a < 3; ++a) m[a] = std::max<long>(1, static_cast<long>(std::ceil(extent[a] * inv_bin)));
     auto bin = [&](const Vec3& p, int a) {
-      return std::clamp(static_cast<long>(std::floor((p[a] - lo_[a]) * inv_big)), 0L, m[a] - 1);
+      return std::clamp(static_cast<long>(std::floor((p[a] - lo_[a]) * inv_bin)), 0L, m[a] - 1);
     };
     std::vector<std::uint32_t> bstart(static_cast<std::size_t>(m[0] * m[1] * m[2]) + 1, 0), bids(f.size());
     std::vector<std::size_t> of(f.size());
@@ -98,6 +100,31 @@ class NearestGrid {
       std::vector<std::uint32_t> fill(bstart.begin(), bstart.end() - 1);
       for (std::size_t i = 0; i < f.size(); ++i) bids[fill[of[i]]++] = static_cast<std::uint32_t>(i);
     }
+    // The squared distance from coordinate v to bin b's interval along axis a (0 inside); a bin
+    // clamped at the grid's edge holds features up to the edge only, so its interval is exact.
+    auto gap2 = [&](double v, long b, int a) {
+      const double b0 = lo_[a] + bin_side * static_cast<double>(b), b1 = b0 + bin_side;
+      const double g = v < b0 ? b0 - v : v > b1 ? v - b1 : 0.0;
+      return g * g;
+    };
+    // Calls visit(id, d2) for every feature of the bins within `ring` of c's own (Chebyshev)
+    // whose box comes within sqrt(limit2) of c.
+    auto scan = [&](const Vec3& c, long ring, double limit2, auto&& visit) {
+      const long bi = bin(c, 0), bj = bin(c, 1), bk = bin(c, 2);
+      for (long x = std::max(0L, bi - ring); x <= std::min(m[0] - 1, bi + ring); ++x) {
+        const double gx = gap2(c.x(), x, 0);
+        if (gx > limit2) continue;
+        for (long y = std::max(0L, bj - ring); y <= std::min(m[1] - 1, bj + ring); ++y) {
+          const double gxy = gx + gap2(c.y(), y, 1);
+          if (gxy > limit2) continue;
+          for (long z = std::max(0L, bk - ring); z <= std::min(m[2] - 1, bk + ring); ++z) {
+            if (gxy + gap2(c.z(), z, 2) > limit2) continue;
+            const std::size_t b = static_cast<std::size_t>((x * m[1] + y) * m[2] + z);
+            for (std::uint32_t t = bstart[b]; t < bstart[b + 1]; ++t) visit(bids[t], (f[bids[t]].p - c).squaredNorm());
+          }
+        }
+      }
+    };
     const std::size_t cells = static_cast<std::size_t>(n_[0] * n_[1] * n_[2]);
     start_.assign(cells + 1, 0);
     std::vector<std::pair<double, std::uint32_t>> near;
@@ -106,44 +133,62 @@ class NearestGrid {
         for (long k = 0; k < n_[2]; ++k) {
           const Vec3 c = lo_ + cell * Vec3(i + 0.5, j + 0.5, k + 0.5);
           near.clear();
-          double d0 = std::numeric_limits<double>::infinity();
-          const long bi = bin(c, 0), bj = bin(c, 1), bk = bin(c, 2);
-          for (long x = std::max(0L, bi - 1); x <= std::min(m[0] - 1, bi + 1); ++x)
-            for (long y = std::max(0L, bj - 1); y <= std::min(m[1] - 1, bj + 1); ++y)
-              for (long z = std::max(0L, bk - 1); z <= std::min(m[2] - 1, bk + 1); ++z) {
-                const std::size_t b = static_cast<std::size_t>((x * m[1] + y) * m[2] + z);
-                for (std::uint32_t t = bstart[b]; t < bstart[b + 1]; ++t) {
-                  const double d = (f[bids[t]].p - c).norm();
-                  if (d <= big) {
-                    near.emplace_back(d, bids[t]);
-                    d0 = std::min(d0, d);
-                  }
-                }
-              }
+          // d0 (squared) from the nearest bins first, then from every bin that could hold a
+          // nearer feature; then the candidates within min(d0 + 2e, r + e) (squared distances
+          // with a margin over the rounding of the squares; d <= keep then decides exactly).
+          // A cell with nothing in the nearest bins collects its candidates in the second scan.
+          double m2 = std::numeric_limits<double>::infinity();
+          scan(c, 1, big2, [&](std::uint32_t, double d2) { m2 = std::min(m2, d2); });
+          const bool far = !(m2 <= big2);
+          scan(c, 3, std::min(m2, big2) * (1.0 + 1e-12), [&](std::uint32_t id, double d2) {
+            m2 = std::min(m2, d2);
+            if (far && d2 <= big2) near.emplace_back(d2, id);
+          });
+          const double d0 = m2 <= big2 && std::sqrt(m2) <= big ? std::sqrt(m2) : std::numeric_limits<double>::infinity();
+          if (!far) {
+            const double reach = std::min(d0 + 2.0 * e, big), reach2 = reach * reach * (1.0 + 1e-12);
+            scan(c, 3, reach2, [&](std::uint32_t id, double d2) {
+              if (d2 <= reach2) near.emplace_back(d2, id);
+            });
+          }
+          for (auto& [d, id] : near) d = std::sqrt(d);
           const double keep = std::min(d0 + 2.0 * e, big);
-          const std::size_t before = ids_.size();
-          // Nearest to the cell's centre first (ties by id), so that a search can stop once the
-          // rest are provably farther than the best found (nearest()).
-          std::sort(near.begin(), near.end());
+          // The largest depth behind any listed feature's tangent plane over the cell; -inf for
+          // an empty list. The depth (f - x).n is linear in x, so over the cell [x0, x0 + cell]^3
+          // it peaks at the corner that is lowest along n: (f - x0).n + cell sum_a max(0, -n_a).
+          // A bound only rules points out with a margin (1e-9 m) far above its rounding.
+          const Vec3 x0 = lo_ + cell * Vec3(i, j, k);
+          double bound = -std::numeric_limits<double>::infinity();
+          std::size_t listed = 0;
           for (const auto& [d, id] : near)
             if (d <= keep) {
-              ids_.push_back(id);
-              dc_.push_back(d);
+              const Vec3& n = normals[id];
+              const double rise = cell * (std::max(0.0, -n.x()) + std::max(0.0, -n.y()) + std::max(0.0, -n.z()));
+              bound = std::max(bound, depthBehind(f[id], n, x0) + rise);
+              near[listed++] = {d, id};
             }
+          // A cell that no check can find deep enough to count (its bound below minus the
+          // largest inflation) is never searched (depth()): it keeps no list, which leaves out
+          // most cells around the object and most of the memory.
+          if (bound + max_inflation < -1e-9) listed = 0;
+          // Nearest to the cell's centre first (ties by id), so that a search can stop once the
+          // rest are provably farther than the best found (nearest()).
+          std::sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(listed));
+          for (std::size_t t = 0; t < listed; ++t) {
+            ids_.push_back(near[t].second);
+            // As a float no greater than the distance (a lower bound is all nearest() needs).
+            float lower = static_cast<float>(near[t].first);
+            if (static_cast<double>(lower) > near[t].first) lower = std::nextafter(lower, -std::numeric_limits<float>::infinity());
+            dc_.push_back(lower);
+          }
           start_[index(i, j, k) + 1] = static_cast<std::uint32_t>(ids_.size());
-          // The largest depth behind any listed feature's tangent plane over the cell (linear
-          // in x: the 8 corners bound it); -inf for an empty list.
-          double bound = -std::numeric_limits<double>::infinity();
-          for (std::size_t t = before; t < ids_.size(); ++t)
-            for (int corner = 0; corner < 8; ++corner) {
-              const Vec3 x = lo_ + cell * Vec3(i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1));
-              bound = std::max(bound, depthBehind(f[ids_[t]], normals[ids_[t]], x));
-            }
           bound_.push_back(bound);
           centres_.push_back(c);
         }
-    pts_.resize(ids_.size());
-    for (std::size_t t = 0; t < ids_.size(); ++t) pts_[t] = f[ids_[t]].p;
+    // The positions by id: a few hundred kB that stay in cache, where a copy per list entry
+    // would be tens of MB written once per plan.
+    pos_.resize(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) pos_[i] = f[i].p;
   }
   // The cell of x (index()), or -1 outside the grid (or NaN).
   long cellOf(const Vec3& x) const {
@@ -168,8 +213,8 @@ class NearestGrid {
     double best = r_ * r_, reach = r_ + ex;
     long arg = -1;
     for (std::uint32_t t = start_[k]; t < start_[k + 1]; ++t) {
-      if (dc_[t] > reach) break;
-      const double d2 = (pts_[t] - x).squaredNorm();
+      if (static_cast<double>(dc_[t]) > reach) break;
+      const double d2 = (pos_[ids_[t]] - x).squaredNorm();
       if (d2 < best || (d2 == best && arg >= 0 && static_cast<long>(ids_[t]) < arg)) {
         best = d2;
         arg = ids_[t];
@@ -185,8 +230,8 @@ class NearestGrid {
   Vec3 lo_;
   long n_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_, ids_;
-  std::vector<Vec3> pts_;
-  std::vector<double> dc_;     // per list entry: the feature's distance from its cell's centre
+  std::vector<Vec3> pos_;     // per feature id: its position
+  std::vector<float> dc_;     // per list entry: a lower bound of its feature's distance from the cell's centre
   std::vector<Vec3> centres_;  // per cell: its centre
   std::vector<double> bound_;  // per cell (index()): the largest depth any point of it can have
 };
@@ -260,7 +305,9 @@ class PreparedCollision : public PreparedExpert {
                                                           static_cast<std::size_t>(o.max_points));
     for (std::size_t i = 0; i < all.size(); i += step) features_.push_back(all[i]);
     for (const auto& f : features_) normals_.push_back(f.normal());
-    grid_ = std::make_unique<NearestGrid>(features_, normals_, o.search_radius);
+    const double max_inflation = std::accumulate(o.approach_inflation.begin(), o.approach_inflation.end(), 0.0,
+                                                 [](double x, double y) { return std::max(x, y); });
+    grid_ = std::make_unique<NearestGrid>(features_, normals_, o.search_radius, max_inflation);
     points_ = linkTestPoints(scene.hand->description());
     // The approach checks use the pieces' vertices only: the inflation they apply covers the
     // faces between them, and the path is checked four times per candidate.
