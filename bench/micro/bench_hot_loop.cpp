@@ -230,11 +230,13 @@ void collisionExpert(benchmark::State& st, bool reference) {
   for (std::size_t k = 0; k < c.grasps.size(); k += stride) penetrating += out[k] < 0.0;
   st.counters["penetrating_share"] = static_cast<double>(penetrating) / static_cast<double>((c.grasps.size() + stride - 1) / stride);
 }
-// Preparing the collision expert for the scene (its nearest-feature grid), once per plan.
+// Preparing the collision expert for the scene (its nearest-feature grid), once per plan, on
+// range(0) threads.
 void collisionPrepare(benchmark::State& st) {
-  const CollisionBench& c = collisionBench();
+  PlanningScene scene = collisionBench().scene;
+  scene.threads = static_cast<int>(st.range(0));
   const experts::CollisionExpert expert;
-  for (auto _ : st) benchmark::DoNotOptimize(expert.prepare(c.scene));
+  for (auto _ : st) benchmark::DoNotOptimize(expert.prepare(scene));
 }
 ConfigurationModel configModel() {
   Rng rng(5);
@@ -302,7 +304,7 @@ BENCHMARK(queryDensityRealBounded)->Args({4, 0})->Args({8, 0})->Args({16, 0})->A
 BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
 BENCHMARK_CAPTURE(collisionExpert, grid, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(collisionExpert, brute_force, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK(collisionPrepare)->Unit(benchmark::kMillisecond);
+BENCHMARK(collisionPrepare)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);
 BENCHMARK_CAPTURE(marginal, fast, false)->Arg(1000);

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/parallel.hpp"
 #include "poegrasp/inference/approach.hpp"
 
 namespace poegrasp::experts {
@@ -65,7 +66,8 @@ inline double depthBehind(const SurfaceFeature& f, const Vec3& n, const Vec3& x)
 // grid (the features' box grown by r) have no feature within r.
 class NearestGrid {
  public:
-  NearestGrid(const std::vector<SurfaceFeature>& f, const std::vector<Vec3>& normals, double r, double max_inflation)
+  NearestGrid(const std::vector<SurfaceFeature>& f, const std::vector<Vec3>& normals, double r, double max_inflation,
+              int threads)
       : r_(r) {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const auto& x : f) {
@@ -100,95 +102,125 @@ class NearestGrid {
       std::vector<std::uint32_t> fill(bstart.begin(), bstart.end() - 1);
       for (std::size_t i = 0; i < f.size(); ++i) bids[fill[of[i]]++] = static_cast<std::uint32_t>(i);
     }
-    // The squared distance from coordinate v to bin b's interval along axis a (0 inside); a bin
-    // clamped at the grid's edge holds features up to the edge only, so its interval is exact.
-    auto gap2 = [&](double v, long b, int a) {
-      const double b0 = lo_[a] + bin_side * static_cast<double>(b), b1 = b0 + bin_side;
-      const double g = v < b0 ? b0 - v : v > b1 ? v - b1 : 0.0;
-      return g * g;
-    };
+    // The positions by id: a few hundred kB that stay in cache (nearest() reads them too, where
+    // a copy per list entry would be tens of MB written once per plan).
+    pos_.resize(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) pos_[i] = f[i].p;
     // Calls visit(id, d2) for every feature of the bins within `ring` of c's own (Chebyshev)
-    // whose box comes within sqrt(limit2) of c.
-    auto scan = [&](const Vec3& c, long ring, double limit2, auto&& visit) {
-      const long bi = bin(c, 0), bj = bin(c, 1), bk = bin(c, 2);
-      for (long x = std::max(0L, bi - ring); x <= std::min(m[0] - 1, bi + ring); ++x) {
+    // whose box comes within sqrt(limit2) of c. Everything it reads is captured by value (the
+    // arrays as pointers), so the slabs' stores cannot make the compiler reload it.
+    const Vec3 blo = lo_;
+    const long m0 = m[0], m1 = m[1], m2_ = m[2];
+    const std::uint32_t* bs = bstart.data();
+    const std::uint32_t* bid = bids.data();
+    const Vec3* pos = pos_.data();
+    auto scan = [=](const Vec3& c, long ring, double limit2, auto&& visit) {
+      // The squared distance from coordinate v to bin b's interval along axis a (0 inside); a
+      // bin clamped at the grid's edge holds features up to the edge only, so its interval is exact.
+      auto gap2 = [&](double v, long b, int a) {
+        const double b0 = blo[a] + bin_side * static_cast<double>(b), b1 = b0 + bin_side;
+        const double g = v < b0 ? b0 - v : v > b1 ? v - b1 : 0.0;
+        return g * g;
+      };
+      auto binOf = [&](double v, int a, long count) {
+        return std::clamp(static_cast<long>(std::floor((v - blo[a]) * inv_bin)), 0L, count - 1);
+      };
+      const long bi = binOf(c.x(), 0, m0), bj = binOf(c.y(), 1, m1), bk = binOf(c.z(), 2, m2_);
+      for (long x = std::max(0L, bi - ring); x <= std::min(m0 - 1, bi + ring); ++x) {
         const double gx = gap2(c.x(), x, 0);
         if (gx > limit2) continue;
-        for (long y = std::max(0L, bj - ring); y <= std::min(m[1] - 1, bj + ring); ++y) {
+        for (long y = std::max(0L, bj - ring); y <= std::min(m1 - 1, bj + ring); ++y) {
           const double gxy = gx + gap2(c.y(), y, 1);
           if (gxy > limit2) continue;
-          for (long z = std::max(0L, bk - ring); z <= std::min(m[2] - 1, bk + ring); ++z) {
+          for (long z = std::max(0L, bk - ring); z <= std::min(m2_ - 1, bk + ring); ++z) {
             if (gxy + gap2(c.z(), z, 2) > limit2) continue;
-            const std::size_t b = static_cast<std::size_t>((x * m[1] + y) * m[2] + z);
-            for (std::uint32_t t = bstart[b]; t < bstart[b + 1]; ++t) visit(bids[t], (f[bids[t]].p - c).squaredNorm());
+            const std::size_t b = static_cast<std::size_t>((x * m1 + y) * m2_ + z);
+            for (std::uint32_t t = bs[b]; t < bs[b + 1]; ++t) visit(bid[t], (pos[bid[t]] - c).squaredNorm());
           }
         }
       }
     };
     const std::size_t cells = static_cast<std::size_t>(n_[0] * n_[1] * n_[2]);
     start_.assign(cells + 1, 0);
-    std::vector<std::pair<double, std::uint32_t>> near;
-    for (long i = 0; i < n_[0]; ++i)
-      for (long j = 0; j < n_[1]; ++j)
-        for (long k = 0; k < n_[2]; ++k) {
-          const Vec3 c = lo_ + cell * Vec3(i + 0.5, j + 0.5, k + 0.5);
-          near.clear();
-          // d0 (squared) from the nearest bins first, then from every bin that could hold a
-          // nearer feature; then the candidates within min(d0 + 2e, r + e) (squared distances
-          // with a margin over the rounding of the squares; d <= keep then decides exactly).
-          // A cell with nothing in the nearest bins collects its candidates in the second scan.
-          double m2 = std::numeric_limits<double>::infinity();
-          scan(c, 1, big2, [&](std::uint32_t, double d2) { m2 = std::min(m2, d2); });
-          const bool far = !(m2 <= big2);
-          scan(c, 3, std::min(m2, big2) * (1.0 + 1e-12), [&](std::uint32_t id, double d2) {
-            m2 = std::min(m2, d2);
-            if (far && d2 <= big2) near.emplace_back(d2, id);
-          });
-          const double d0 = m2 <= big2 && std::sqrt(m2) <= big ? std::sqrt(m2) : std::numeric_limits<double>::infinity();
-          if (!far) {
-            const double reach = std::min(d0 + 2.0 * e, big), reach2 = reach * reach * (1.0 + 1e-12);
-            scan(c, 3, reach2, [&](std::uint32_t id, double d2) {
-              if (d2 <= reach2) near.emplace_back(d2, id);
+    bound_.resize(cells);
+    centres_.resize(cells);
+    // Slabs of constant i on up to `threads` threads: each writes its own cells' counts, bounds
+    // and centres, and its lists to its own vectors, joined in order below (the same grid for
+    // any number of threads).
+    const std::size_t slabs = static_cast<std::size_t>(n_[0]);
+    std::vector<std::vector<std::uint32_t>> slab_ids(slabs);
+    std::vector<std::vector<float>> slab_dc(slabs);
+    parallelBlocks(static_cast<std::size_t>(std::max(1, threads)), slabs, 1, [&](std::size_t first, std::size_t last) {
+      std::vector<std::pair<double, std::uint32_t>> near;
+      for (long i = static_cast<long>(first); i < static_cast<long>(last); ++i) {
+        std::vector<std::uint32_t>& ids = slab_ids[static_cast<std::size_t>(i)];
+        std::vector<float>& dcs = slab_dc[static_cast<std::size_t>(i)];
+        for (long j = 0; j < n_[1]; ++j)
+          for (long k = 0; k < n_[2]; ++k) {
+            const Vec3 c = lo_ + cell * Vec3(i + 0.5, j + 0.5, k + 0.5);
+            near.clear();
+            // d0 (squared) from the nearest bins first, then from every bin that could hold a
+            // nearer feature; then the candidates within min(d0 + 2e, r + e) (squared distances
+            // with a margin over the rounding of the squares; d <= keep then decides exactly).
+            // A cell with nothing in the nearest bins collects its candidates in the second scan.
+            double m2 = std::numeric_limits<double>::infinity();
+            scan(c, 1, big2, [&](std::uint32_t, double d2) { m2 = std::min(m2, d2); });
+            const bool far = !(m2 <= big2);
+            scan(c, 3, std::min(m2, big2) * (1.0 + 1e-12), [&](std::uint32_t id, double d2) {
+              m2 = std::min(m2, d2);
+              if (far && d2 <= big2) near.emplace_back(d2, id);
             });
-          }
-          for (auto& [d, id] : near) d = std::sqrt(d);
-          const double keep = std::min(d0 + 2.0 * e, big);
-          // The largest depth behind any listed feature's tangent plane over the cell; -inf for
-          // an empty list. The depth (f - x).n is linear in x, so over the cell [x0, x0 + cell]^3
-          // it peaks at the corner that is lowest along n: (f - x0).n + cell sum_a max(0, -n_a).
-          // A bound only rules points out with a margin (1e-9 m) far above its rounding.
-          const Vec3 x0 = lo_ + cell * Vec3(i, j, k);
-          double bound = -std::numeric_limits<double>::infinity();
-          std::size_t listed = 0;
-          for (const auto& [d, id] : near)
-            if (d <= keep) {
-              const Vec3& n = normals[id];
-              const double rise = cell * (std::max(0.0, -n.x()) + std::max(0.0, -n.y()) + std::max(0.0, -n.z()));
-              bound = std::max(bound, depthBehind(f[id], n, x0) + rise);
-              near[listed++] = {d, id};
+            const double d0 = m2 <= big2 && std::sqrt(m2) <= big ? std::sqrt(m2) : std::numeric_limits<double>::infinity();
+            if (!far) {
+              const double reach = std::min(d0 + 2.0 * e, big), reach2 = reach * reach * (1.0 + 1e-12);
+              scan(c, 3, reach2, [&](std::uint32_t id, double d2) {
+                if (d2 <= reach2) near.emplace_back(d2, id);
+              });
             }
-          // A cell that no check can find deep enough to count (its bound below minus the
-          // largest inflation) is never searched (depth()): it keeps no list, which leaves out
-          // most cells around the object and most of the memory.
-          if (bound + max_inflation < -1e-9) listed = 0;
-          // Nearest to the cell's centre first (ties by id), so that a search can stop once the
-          // rest are provably farther than the best found (nearest()).
-          std::sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(listed));
-          for (std::size_t t = 0; t < listed; ++t) {
-            ids_.push_back(near[t].second);
-            // As a float no greater than the distance (a lower bound is all nearest() needs).
-            float lower = static_cast<float>(near[t].first);
-            if (static_cast<double>(lower) > near[t].first) lower = std::nextafter(lower, -std::numeric_limits<float>::infinity());
-            dc_.push_back(lower);
+            for (auto& [d, id] : near) d = std::sqrt(d);
+            const double keep = std::min(d0 + 2.0 * e, big);
+            // The largest depth behind any listed feature's tangent plane over the cell; -inf for
+            // an empty list. The depth (f - x).n is linear in x, so over the cell [x0, x0 + cell]^3
+            // it peaks at the corner that is lowest along n: (f - x0).n + cell sum_a max(0, -n_a).
+            // A bound only rules points out with a margin (1e-9 m) far above its rounding.
+            const Vec3 x0 = lo_ + cell * Vec3(i, j, k);
+            double bound = -std::numeric_limits<double>::infinity();
+            std::size_t listed = 0;
+            for (const auto& [d, id] : near)
+              if (d <= keep) {
+                const Vec3& n = normals[id];
+                const double rise = cell * (std::max(0.0, -n.x()) + std::max(0.0, -n.y()) + std::max(0.0, -n.z()));
+                bound = std::max(bound, depthBehind(f[id], n, x0) + rise);
+                near[listed++] = {d, id};
+              }
+            // A cell that no check can find deep enough to count (its bound below minus the
+            // largest inflation) is never searched (depth()): it keeps no list, which leaves out
+            // most cells around the object and most of the memory.
+            if (bound + max_inflation < -1e-9) listed = 0;
+            // Nearest to the cell's centre first (ties by id), so that a search can stop once the
+            // rest are provably farther than the best found (nearest()).
+            std::sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(listed));
+            for (std::size_t t = 0; t < listed; ++t) {
+              ids.push_back(near[t].second);
+              // As a float no greater than the distance (a lower bound is all nearest() needs).
+              float lower = static_cast<float>(near[t].first);
+              if (static_cast<double>(lower) > near[t].first) lower = std::nextafter(lower, -std::numeric_limits<float>::infinity());
+              dcs.push_back(lower);
+            }
+            const std::size_t cell_index = index(i, j, k);
+            start_[cell_index + 1] = static_cast<std::uint32_t>(listed);
+            bound_[cell_index] = bound;
+            centres_[cell_index] = c;
           }
-          start_[index(i, j, k) + 1] = static_cast<std::uint32_t>(ids_.size());
-          bound_.push_back(bound);
-          centres_.push_back(c);
-        }
-    // The positions by id: a few hundred kB that stay in cache, where a copy per list entry
-    // would be tens of MB written once per plan.
-    pos_.resize(f.size());
-    for (std::size_t i = 0; i < f.size(); ++i) pos_[i] = f[i].p;
+      }
+    });
+    for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    ids_.reserve(start_[cells]);
+    dc_.reserve(start_[cells]);
+    for (std::size_t i = 0; i < slab_ids.size(); ++i) {
+      ids_.insert(ids_.end(), slab_ids[i].begin(), slab_ids[i].end());
+      dc_.insert(dc_.end(), slab_dc[i].begin(), slab_dc[i].end());
+    }
   }
   // The cell of x (index()), or -1 outside the grid (or NaN).
   long cellOf(const Vec3& x) const {
@@ -307,7 +339,7 @@ class PreparedCollision : public PreparedExpert {
     for (const auto& f : features_) normals_.push_back(f.normal());
     const double max_inflation = std::accumulate(o.approach_inflation.begin(), o.approach_inflation.end(), 0.0,
                                                  [](double x, double y) { return std::max(x, y); });
-    grid_ = std::make_unique<NearestGrid>(features_, normals_, o.search_radius, max_inflation);
+    grid_ = std::make_unique<NearestGrid>(features_, normals_, o.search_radius, max_inflation, scene.threads);
     points_ = linkTestPoints(scene.hand->description());
     // The approach checks use the pieces' vertices only: the inflation they apply covers the
     // faces between them, and the path is checked four times per candidate.

@@ -749,12 +749,17 @@ TEST(CollisionFast, GridEqualsBruteForcePenetration) {
   }
   ASSERT_EQ(poses.size(), g.size() * links);
   ExpertBatch b{0, g.data(), g.size(), poses.data()};
-  std::vector<double> fast(g.size()), ref(g.size());
+  std::vector<double> fast(g.size()), ref(g.size()), threaded(g.size());
   prepared->evaluate(b, fast.data());
   prepared->evaluateReference(b, ref.data());
+  // The grid built in slabs on 3 threads is the same grid.
+  PlanningScene scene3 = scene;
+  scene3.threads = 3;
+  experts::CollisionExpert().prepare(scene3)->evaluate(b, threaded.data());
   int penetrating = 0;
   for (std::size_t i = 0; i < g.size(); ++i) {
     EXPECT_EQ(fast[i], ref[i]);
+    EXPECT_EQ(threaded[i], ref[i]);
     penetrating += ref[i] < 0;
   }
   EXPECT_GT(penetrating, 10);  // the test exercises real penetrations

@@ -38,6 +38,7 @@ PlanningScene Planner::buildScene(std::shared_ptr<const ModelFile> model, const 
   scene.hand = hand_;
   scene.model = model;
   scene.features = features;
+  scene.threads = std::max(1, options_.objective.threads);
   scene.densities.resize(model->types.size());
   // One job per (type, contact model); each density has its own seed, so the result does not
   // depend on how jobs are spread over threads.

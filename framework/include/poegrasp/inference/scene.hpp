@@ -19,6 +19,9 @@ struct PlanningScene {
   /// densities[g][i] is the query density of the i-th contact model of grasp type g.
   std::vector<std::vector<QueryDensity>> densities;
   double table_height = 0.0;  ///< the table top, z in the world frame (m)
+  /// Threads a component may use while it prepares for this scene (Expert::prepare), as many as
+  /// the objective evaluates with (API 5). What it builds must not depend on the number.
+  int threads = 1;
 
   int numTypes() const { return static_cast<int>(densities.size()); }
   /// N_Q^max of Eq. 26: the largest number of query densities of any grasp type.
