@@ -19,6 +19,8 @@ void NloptRefinementOptions::validate() const {
   if (!(xtol > 0)) throw InputError("nlopt refinement 'xtol': must be > 0");
   if (!(initial_step_position >= 0) || !(initial_step_rotation >= 0) || !(initial_step_joint >= 0))
     throw InputError("nlopt refinement 'initial_step_*': must be >= 0 (0: NLopt's default)");
+  if (variables != "all" && variables != "wrist" && variables != "joints")
+    throw InputError("nlopt refinement 'variables': '" + variables + "' is not one of all, wrist, joints");
 }
 
 NloptRefinement::NloptRefinement(NloptRefinementOptions options) : options_(std::move(options)) { options_.validate(); }
@@ -37,6 +39,8 @@ struct CallbackData {
   const LocalParameterisation* param = nullptr;
   nlopt::opt* opt = nullptr;
   Objective::Cache* cache = nullptr;  // one slot: this candidate's probes
+  std::vector<double> full;           // the parameterisation's x; NLopt moves full[moved[i]]
+  const std::vector<std::size_t>* moved = nullptr;
   std::size_t evaluations = 0;
   double best = -1e300;
   Grasp best_grasp;
@@ -49,7 +53,8 @@ double callback(unsigned n, const double* x, double* grad, void* data) {
   (void)grad;  // derivative-free algorithms only
   auto* d = static_cast<CallbackData*>(data);
   try {
-    Grasp g = d->param->apply(x);
+    for (std::size_t i = 0; i < d->moved->size(); ++i) d->full[(*d->moved)[i]] = x[i];
+    Grasp g = d->param->apply(d->full.data());
     const double v = logLikelihoodOf(*d->objective, g, d->cache);
     ++d->evaluations;
     if (v > d->best) {
@@ -78,8 +83,19 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
     for (std::size_t k = b; k < e; ++k) {
       Grasp& g = grasps[order[k]];
       LocalParameterisation param(hand, g, options_.bounds);
-      nlopt::opt opt(algorithmOf(options_.algorithm), static_cast<unsigned>(param.size()));
+      // The coordinates NLopt moves (the wrist's are the first 6); the others stay at the start.
+      std::vector<std::size_t> moved;
+      for (int i = 0; i < param.size(); ++i)
+        if (options_.variables == "all" || (options_.variables == "wrist") == (i < 6)) moved.push_back(static_cast<std::size_t>(i));
+      auto pick = [&](const std::vector<double>& v) {
+        std::vector<double> out;
+        for (std::size_t i : moved) out.push_back(v[i]);
+        return out;
+      };
+      nlopt::opt opt(algorithmOf(options_.algorithm), static_cast<unsigned>(moved.size()));
       CallbackData data;
+      data.full = param.start();
+      data.moved = &moved;
       const std::unique_ptr<Objective::Cache> cache = objective.makeCache(1);
       data.cache = cache.get();
       data.objective = &objective;
@@ -87,22 +103,23 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
       data.opt = &opt;
       data.best = g.log_likelihood;
       data.best_grasp = g;
-      opt.set_lower_bounds(param.lower());
-      opt.set_upper_bounds(param.upper());
+      opt.set_lower_bounds(pick(param.lower()));
+      opt.set_upper_bounds(pick(param.upper()));
       opt.set_max_objective(&callback, &data);
       opt.set_maxeval(options_.max_evaluations);
       opt.set_xtol_rel(options_.xtol);
-      std::vector<double> x = param.start();
+      std::vector<double> x = pick(data.full);
       if (options_.initial_step_position > 0 || options_.initial_step_rotation > 0 || options_.initial_step_joint > 0) {
         // NLopt's default per coordinate where a step is 0, as NLopt itself would choose it. A
         // step is at most half its box (BOBYQA needs room for x0 +- step) and a coordinate
         // whose box is empty (a locked joint) keeps NLopt's choice.
         std::vector<double> dx(x.size());
         opt.get_initial_step(x, dx);
-        for (std::size_t i = 0; i < dx.size(); ++i) {
+        for (std::size_t k = 0; k < dx.size(); ++k) {
+          const std::size_t i = moved[k];
           const double want = i < 3 ? options_.initial_step_position : i < 6 ? options_.initial_step_rotation : options_.initial_step_joint;
           const double range = param.upper()[i] - param.lower()[i];
-          if (want > 0 && range > 0) dx[i] = std::min(want, 0.5 * range);
+          if (want > 0 && range > 0) dx[k] = std::min(want, 0.5 * range);
         }
         opt.set_initial_step(dx);
       }

@@ -20,6 +20,10 @@ struct NloptRefinementOptions {
   double initial_step_position = 0.0;
   double initial_step_rotation = 0.0;
   double initial_step_joint = 0.0;
+  /// What moves: "all" (the wrist's 6 and the independent joints), "wrist" (the hand shape kept)
+  /// or "joints" (the wrist kept). Fewer variables need fewer evaluations (BOBYQA models the
+  /// objective from 2n + 1 probes) at the cost of what the others could add.
+  std::string variables = "all";
   LocalBounds bounds;
   void validate() const;
 };

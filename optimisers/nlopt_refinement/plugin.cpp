@@ -12,6 +12,7 @@ poegrasp::ParamSchema schema() {
   s.addDouble("initial_step_position", 0.0).range(0, 0.1).withUnit("m").withDoc("first wrist step (0: NLopt's default, a quarter of the box)");
   s.addDouble("initial_step_rotation", 0.0).range(0, 3.14159).withUnit("rad").withDoc("first wrist turn (0: NLopt's default)");
   s.addDouble("initial_step_joint", 0.0).range(0, 3.14159).withUnit("rad").withDoc("first joint step (0: NLopt's default, a quarter of the joint's range)");
+  s.addString("variables", "all").oneOf({"all", "wrist", "joints"}).withDoc("what moves: the wrist and the joints, the wrist only, or the joints only");
   s.addDouble("position_bound", 0.01).range(1e-6, 0.1).withUnit("m").withDoc("largest wrist move per axis");
   s.addDouble("rotation_bound", 0.2).range(1e-6, 3.14159).withUnit("rad").withDoc("largest wrist turn per axis");
   return s;
@@ -25,6 +26,7 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.initial_step_position = p.getDouble("initial_step_position");
   o.initial_step_rotation = p.getDouble("initial_step_rotation");
   o.initial_step_joint = p.getDouble("initial_step_joint");
+  o.variables = p.getString("variables");
   o.bounds.position = p.getDouble("position_bound");
   o.bounds.rotation = p.getDouble("rotation_bound");
   return std::make_shared<poegrasp::optimisers::NloptRefinement>(o);

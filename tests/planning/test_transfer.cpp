@@ -238,6 +238,47 @@ TEST(Refinement, NloptInitialStepBoundsTheFirstProbes) {
   EXPECT_THROW(optimisers::NloptRefinement{bad}, InputError);
 }
 
+// `variables`: "wrist" keeps every joint where it was, "joints" keeps the wrist, and both still
+// never lose likelihood; "all" moves both. An unknown name is refused.
+TEST(Refinement, NloptMovesOnlyTheChosenVariables) {
+  const Transfer t("pinch");
+  const Planner planner = t.planner();
+  const PlanningScene ps = planner.buildScene(t.model, t.test_features, 4);
+  const Objective objective(ps, planner.experts(), planner.options().objective);
+  std::vector<Grasp> seeds = planner.seedGrasps(ps, 24, 5);
+  objective.evaluateLikelihood(seeds);
+  std::map<std::uint64_t, const Grasp*> start;
+  for (const auto& b : seeds) start[b.id] = &b;
+  auto moves = [&](const std::string& variables) {
+    optimisers::NloptRefinementOptions o;
+    o.max_evaluations = 80;
+    o.initial_step_joint = 0.02;
+    o.variables = variables;
+    std::vector<Grasp> after = seeds;
+    optimisers::NloptRefinement(o).optimise(objective, after, 1);
+    double wrist = 0.0, joints = 0.0;
+    for (const auto& a : after) {
+      const Grasp& b = *start[a.id];
+      EXPECT_GE(a.log_likelihood, b.log_likelihood) << variables;
+      wrist = std::max({wrist, (a.wrist.p - b.wrist.p).norm(), quatAngle(a.wrist.q, b.wrist.q)});
+      joints = std::max(joints, (a.joints - b.joints).cwiseAbs().maxCoeff());
+    }
+    return std::make_pair(wrist, joints);
+  };
+  const auto [wrist_w, wrist_j] = moves("wrist");
+  EXPECT_GT(wrist_w, 0.0);
+  EXPECT_EQ(wrist_j, 0.0);
+  const auto [joints_w, joints_j] = moves("joints");
+  EXPECT_EQ(joints_w, 0.0);
+  EXPECT_GT(joints_j, 0.0);
+  const auto [all_w, all_j] = moves("all");
+  EXPECT_GT(all_w, 0.0);
+  EXPECT_GT(all_j, 0.0);
+  optimisers::NloptRefinementOptions bad;
+  bad.variables = "fingers";
+  EXPECT_THROW(optimisers::NloptRefinement{bad}, InputError);
+}
+
 // The contact expert's neighbour lists (one cache slot per refined candidate) change the cost of
 // local refinement, not its steps: NLopt's and Ceres's refinements give the same grasps, bit for
 // bit, as without lists (neighbourhood_reach = 0).
