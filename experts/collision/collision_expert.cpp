@@ -63,7 +63,9 @@ inline double depthBehind(const SurfaceFeature& f, const Vec3& n, const Vec3& x)
 // possible answer, and scanning it with the reference's rule (strictly nearer wins, ties to the
 // smaller id, nothing at r or beyond) gives the reference's answer. Cells of
 // r / 5 keep the lists short (a few tens of features on a scanned surface); points outside the
-// grid (the features' box grown by r) have no feature within r.
+// grid (the features' box grown by r) have no feature within r. Each list is sorted by distance
+// from its cell's centre (nearest() stops early), and a cell that no check can find deep enough
+// to count (bound() + max_inflation < 0) keeps none: it is never searched.
 class NearestGrid {
  public:
   NearestGrid(const std::vector<SurfaceFeature>& f, const std::vector<Vec3>& normals, double r, double max_inflation,
