@@ -1,9 +1,9 @@
-# Time to quality (issue 7, docs/performance.md, Update 6): 15,000 seed grasps (Table 1: 50,000),
-# 40 annealing steps with selection steps 1 and 15 (keep 10 %), then BOBYQA (240 evaluations,
-# first joint steps 0.02 rad) on the 150 survivors. On the one-view mug scene (seeds 1-5) it
-# reaches the median top-10 Eq. 26 value of the one-view annealing preset in 23-25 % of its
-# optimisation time. (Session 4's 30 steps and BOBYQA 300 with NLopt's default steps fell short
-# once the annealer got faster in session 5.)
+# Time to quality (issue 7, docs/performance.md, Updates 6 and 10): 13,000 seed grasps (Table 1:
+# 50,000), 40 annealing steps with selection steps 1 and 15 (keep 10 %), then BOBYQA (220
+# evaluations, first joint steps 0.02 rad) on the 130 survivors. On the one-view mug scene it
+# takes 22.5-25 % of the one-view annealing preset's optimisation time and reaches its median
+# top-10 Eq. 26 value at 8 of seeds 1-10 (short at 9 and 10). Session 6-9's 15,000 seeds and
+# BOBYQA 240 took 26-31 % and reached it at 7 of them.
 poegrasp_config: 1
 components:
   hand:
@@ -21,7 +21,7 @@ components:
     params: {steps: 40, selection_steps: [1, 15], keep_fraction: 0.1}
   refine:
     class: nlopt_refinement
-    params: {algorithm: bobyqa, max_evaluations: 240, initial_step_joint: 0.02}
+    params: {algorithm: bobyqa, max_evaluations: 220, initial_step_joint: 0.02}
   planner:
     class: grasp_planner
     params:
@@ -29,4 +29,4 @@ components:
       experts: ["@contact", "@configuration", "@collision"]
       optimisers: ["@annealing", "@refine"]
       query_kernels: 5000
-      initial_candidates: 15000
+      initial_candidates: 13000
