@@ -108,36 +108,29 @@ class NearestGrid {
     // a copy per list entry would be tens of MB written once per plan).
     pos_.resize(f.size());
     for (std::size_t i = 0; i < f.size(); ++i) pos_[i] = f[i].p;
-    // Calls visit(id, d2) for every feature of the bins within `ring` of c's own (Chebyshev)
-    // whose box comes within sqrt(limit2) of c. Everything it reads is captured by value (the
-    // arrays as pointers), so the slabs' stores cannot make the compiler reload it.
-    const Vec3 blo = lo_;
-    const long m0 = m[0], m1 = m[1], m2_ = m[2];
-    const std::uint32_t* bs = bstart.data();
-    const std::uint32_t* bid = bids.data();
-    const Vec3* pos = pos_.data();
-    auto scan = [=](const Vec3& c, long ring, double limit2, auto&& visit) {
-      // The squared distance from coordinate v to bin b's interval along axis a (0 inside); a
-      // bin clamped at the grid's edge holds features up to the edge only, so its interval is exact.
-      auto gap2 = [&](double v, long b, int a) {
-        const double b0 = blo[a] + bin_side * static_cast<double>(b), b1 = b0 + bin_side;
-        const double g = v < b0 ? b0 - v : v > b1 ? v - b1 : 0.0;
-        return g * g;
-      };
-      auto binOf = [&](double v, int a, long count) {
-        return std::clamp(static_cast<long>(std::floor((v - blo[a]) * inv_bin)), 0L, count - 1);
-      };
-      const long bi = binOf(c.x(), 0, m0), bj = binOf(c.y(), 1, m1), bk = binOf(c.z(), 2, m2_);
-      for (long x = std::max(0L, bi - ring); x <= std::min(m0 - 1, bi + ring); ++x) {
+    // The squared distance from coordinate v to bin b's interval along axis a (0 inside); a bin
+    // clamped at the grid's edge holds features up to the edge only, so its interval is exact.
+    auto gap2 = [&](double v, long b, int a) {
+      const double b0 = lo_[a] + bin_side * static_cast<double>(b), b1 = b0 + bin_side;
+      const double g = v < b0 ? b0 - v : v > b1 ? v - b1 : 0.0;
+      return g * g;
+    };
+    // Calls visit(id, d2) for every feature of the bins within 3 of c's own (Chebyshev) whose
+    // box comes within r + e of c: every feature within r + e, and a few more.
+    auto scan = [&](const Vec3& c, auto&& visit) {
+      constexpr long ring = 3;
+      const double limit2 = big2;
+      const long bi = bin(c, 0), bj = bin(c, 1), bk = bin(c, 2);
+      for (long x = std::max(0L, bi - ring); x <= std::min(m[0] - 1, bi + ring); ++x) {
         const double gx = gap2(c.x(), x, 0);
         if (gx > limit2) continue;
-        for (long y = std::max(0L, bj - ring); y <= std::min(m1 - 1, bj + ring); ++y) {
+        for (long y = std::max(0L, bj - ring); y <= std::min(m[1] - 1, bj + ring); ++y) {
           const double gxy = gx + gap2(c.y(), y, 1);
           if (gxy > limit2) continue;
-          for (long z = std::max(0L, bk - ring); z <= std::min(m2_ - 1, bk + ring); ++z) {
+          for (long z = std::max(0L, bk - ring); z <= std::min(m[2] - 1, bk + ring); ++z) {
             if (gxy + gap2(c.z(), z, 2) > limit2) continue;
-            const std::size_t b = static_cast<std::size_t>((x * m1 + y) * m2_ + z);
-            for (std::uint32_t t = bs[b]; t < bs[b + 1]; ++t) visit(bid[t], (pos[bid[t]] - c).squaredNorm());
+            const std::size_t b = static_cast<std::size_t>((x * m[1] + y) * m[2] + z);
+            for (std::uint32_t t = bstart[b]; t < bstart[b + 1]; ++t) visit(bids[t], (pos_[bids[t]] - c).squaredNorm());
           }
         }
       }
@@ -161,25 +154,13 @@ class NearestGrid {
           for (long k = 0; k < n_[2]; ++k) {
             const Vec3 c = lo_ + cell * Vec3(i + 0.5, j + 0.5, k + 0.5);
             near.clear();
-            // d0 (squared) from the nearest bins first, then from every bin that could hold a
-            // nearer feature; then the candidates within min(d0 + 2e, r + e) (squared distances
-            // with a margin over the rounding of the squares; d <= keep then decides exactly).
-            // A cell with nothing in the nearest bins collects its candidates in the second scan.
-            double m2 = std::numeric_limits<double>::infinity();
-            scan(c, 1, big2, [&](std::uint32_t, double d2) { m2 = std::min(m2, d2); });
-            const bool far = !(m2 <= big2);
-            scan(c, 3, std::min(m2, big2) * (1.0 + 1e-12), [&](std::uint32_t id, double d2) {
-              m2 = std::min(m2, d2);
-              if (far && d2 <= big2) near.emplace_back(d2, id);
+            // The features within r + e (squared distances with a margin over the rounding of
+            // big^2; the roots then decide exactly, as |f - c| <= big did), and d0 among them.
+            scan(c, [&](std::uint32_t id, double d2) {
+              if (d2 <= big2) near.emplace_back(d2, id);
             });
-            const double d0 = m2 <= big2 && std::sqrt(m2) <= big ? std::sqrt(m2) : std::numeric_limits<double>::infinity();
-            if (!far) {
-              const double reach = std::min(d0 + 2.0 * e, big), reach2 = reach * reach * (1.0 + 1e-12);
-              scan(c, 3, reach2, [&](std::uint32_t id, double d2) {
-                if (d2 <= reach2) near.emplace_back(d2, id);
-              });
-            }
-            for (auto& [d, id] : near) d = std::sqrt(d);
+            double d0 = std::numeric_limits<double>::infinity();
+            for (auto& [d, id] : near) d = std::sqrt(d), d0 = d <= big ? std::min(d0, d) : d0;
             const double keep = std::min(d0 + 2.0 * e, big);
             // The largest depth behind any listed feature's tangent plane over the cell; -inf for
             // an empty list. The depth (f - x).n is linear in x, so over the cell [x0, x0 + cell]^3
