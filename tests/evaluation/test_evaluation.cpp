@@ -9,11 +9,13 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "poegrasp/cloud/cloud_io.hpp"
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/interrupt.hpp"
 #include "poegrasp/core/io.hpp"
 #include "poegrasp/evaluation/evaluation.hpp"
 #include "poegrasp/hand/urdf_hand.hpp"
+#include "poegrasp/inference/grasp_io.hpp"
 #include "poegrasp/learning/learner.hpp"
 
 using namespace poegrasp;
@@ -196,6 +198,7 @@ TEST(EvaluationRun, ReportsFailsOneObjectAndResumes) {
   o.threads = 2;
   o.out_dir = (d / "report").string();
   o.command_line = "test";
+  o.save_grasps = true;
   PluginSearchPath sp;
   sp.use_environment = false;
   const PluginHost host(sp);
@@ -237,6 +240,10 @@ TEST(EvaluationRun, ReportsFailsOneObjectAndResumes) {
       EXPECT_GT(t.seconds_total, 0.0);
       ASSERT_FALSE(t.picture.empty());
       EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / t.picture)) << t.picture;
+      // --save-grasps: the plan and the scan it was made from, side by side.
+      const fs::path saved = fs::path(o.out_dir) / "grasps" / "one-view" / "1_cylinder_s1";
+      EXPECT_EQ(loadGrasps(saved.string() + ".json").grasps.size(), t.grasps);
+      EXPECT_EQ(loadPointCloud(saved.string() + ".pcd").size(), t.cloud_points);
     }
   }
   const std::string md = readFile(r.report_md);

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "poegrasp/camera/depth_camera.hpp"
+#include "poegrasp/cloud/cloud_io.hpp"
 #include "poegrasp/config/graph.hpp"
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/interrupt.hpp"
@@ -521,6 +522,10 @@ EvalResult runEvaluation(const EvalOptions& o, const PluginHost& host) {
                                         std::to_string(oi) + "_" + sanitise(eo.name) + "_s" + std::to_string(seed) + ".json";
                 fs::create_directories((fs::path(o.out_dir) / rel).parent_path());
                 saveGrasps((fs::path(o.out_dir) / rel).string(), saved);
+                // The scan the plan was made from, beside it (world frame), so that a plan can be
+                // re-planned or re-ranked without re-scanning.
+                savePointCloud((fs::path(o.out_dir) / fs::path(rel).replace_extension(".pcd")).string(),
+                               shared->scan.cloud);
               }
             }
           } catch (const Interrupted&) {
