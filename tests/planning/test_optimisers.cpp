@@ -2,6 +2,7 @@
 // local refinements never lose likelihood: each candidate keeps the best point it saw.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <map>
 
 #include "poegrasp/camera/depth_camera.hpp"
@@ -75,5 +76,22 @@ TEST(Optimisers, EveryChainRunsFromItsConfig) {
     EXPECT_FALSE(r.stages.empty()) << name;
     for (const auto& p : r.grasps) EXPECT_TRUE(std::isfinite(p.grasp.log_normalised)) << name;
   }
+}
+
+// Every config graph shipped in docs/configs (the ones docs/results.md and docs/performance.md
+// name) loads under the strict config rules and builds its planner: a key renamed in a plugin
+// or a file edited by hand fails here, not in a user's run.
+TEST(Optimisers, EveryShippedConfigBuildsItsPlanner) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(POEGRASP_SOURCE_DIR) + "/docs/configs")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    const std::string name = e.path().stem().string();
+    EXPECT_NO_THROW({
+      const auto planner = scene().graph(name).instantiateAs<Planner>("planner");
+      EXPECT_FALSE(planner->experts().empty()) << name;
+    }) << name;
+  }
+  EXPECT_GE(n, 16);
 }
 
