@@ -33,6 +33,8 @@ CollisionExpert::CollisionExpert(CollisionExpertOptions options) : options_(opti
 
 namespace {
 
+inline double square(double x) { return x * x; }
+
 // The test points of each link: vertices, edge midpoints and face centroids of its convex
 // pieces, in the link frame, so that a penetrating face or edge is seen, not only corners.
 std::vector<std::vector<Vec3>> linkTestPoints(const HandDescription& d) {
@@ -332,18 +334,30 @@ class PreparedCollision : public PreparedExpert {
       for (const auto& piece : hd.links[static_cast<std::size_t>(l)].collision)
         for (const Vec3& v : piece.vertices) vertices_[static_cast<std::size_t>(l)].push_back(v);
     links_ = static_cast<std::size_t>(scene.hand->description().numLinks());
-    if (o.points_in_links) {
+    const bool sum = o.penetration == CollisionExpertOptions::Penetration::PointSum;
+    if (o.points_in_links || sum) {
       point_grid_ = std::make_unique<PointGrid>(features_, 0.015);
       pieces_.resize(links_);
-      for (std::size_t l = 0; l < links_; ++l)
+      link_balls_.assign(links_, {Vec3::Zero(), -1.0});
+      for (std::size_t l = 0; l < links_; ++l) {
+        Eigen::AlignedBox3d box;
         for (const auto& piece : hd.links[l].collision) {
           Vec3 c = Vec3::Zero();
-          for (const Vec3& v : piece.vertices) c += v;
+          for (const Vec3& v : piece.vertices) c += v, box.extend(v);
           c /= static_cast<double>(piece.vertices.size());
           double r = 0.0;
           for (const Vec3& v : piece.vertices) r = std::max(r, (v - c).norm());
           pieces_[l].push_back({&piece, c, r});
         }
+        // One ball around all of a link's pieces: point_sum visits each cloud point near the
+        // link once and takes its deepest over the pieces (a point can be inside two of them).
+        if (box.isEmpty()) continue;
+        const Vec3 c = box.center();
+        double r = 0.0;
+        for (const auto& piece : hd.links[l].collision)
+          for (const Vec3& v : piece.vertices) r = std::max(r, (v - c).norm());
+        link_balls_[l] = {c, r};
+      }
     }
     // The approach checks' path points depend on the type only: computed once here, moved with
     // each candidate in run().
@@ -356,6 +370,12 @@ class PreparedCollision : public PreparedExpert {
   }
   void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false); }
   void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true); }
+  // point_sum stops summing once log W is below the floor (its costs only add up); deepest
+  // computes every value (its checks are few and cheap).
+  void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override {
+    if (o_.penetration == CollisionExpertOptions::Penetration::PointSum) return runPointSum(b, out, false, floors);
+    run(b, out, false);
+  }
 
  private:
   // The deepest penetration (>= 0) of the links, inflated by `inflation` (a point counts as
@@ -418,7 +438,80 @@ class PreparedCollision : public PreparedExpert {
     }
     return deepest;
   }
+  // point_sum's cost of one check: the sum over cloud points p inside a link inflated by
+  // `inflation` of e^{rate d_p} - 1, d_p = inflation - (the point's largest plane value), the
+  // deepest over the link's pieces. The reference visits every point of the cloud, in index order;
+  // the grid only those in each link's ball, so the two sums differ by rounding alone.
+  double pointSumCost(const Pose* poses, double inflation, bool reference, double limit = INFINITY) const {
+    double cost = 0.0;
+    // Moving a piece's planes out by `inflation` moves its corners out by up to sqrt(3) times
+    // that for the boxes and frusta of a hand's links: balls of radius r + 2 inflation hold the
+    // inflated pieces, so the fast path skips only points outside them.
+    const double grow = 2.0 * inflation;
+    std::vector<Eigen::Vector4d> planes;  // the fast path's: one link's pieces' planes, world frame
+    std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of each piece's planes
+    std::vector<std::pair<Vec3, double>> balls;             // each piece's ball, world frame
+    for (std::size_t l = 0; l < links_ && !(cost > limit); ++l) {
+      if (link_balls_[l].second < 0) continue;
+      // The depth of a point inside a piece inflated by `inflation`: inflation less its largest
+      // plane value, the scan stopping at the first plane it is outside of; deepest over pieces.
+      auto depthIn = [&](const Eigen::Vector4d* pl, std::size_t count, const Vec3& x) {
+        double m = -INFINITY;
+        for (std::size_t f = 0; f < count; ++f) {
+          m = std::max(m, pl[f].head<3>().dot(x) + pl[f][3]);
+          if (m >= inflation) break;
+        }
+        return inflation - m;
+      };
+      if (reference) {
+        const Pose inv = poses[l].inverse();
+        for (const auto& f : features_) {
+          const Vec3 local = inv.transform(f.p);
+          double d = 0.0;
+          for (const PieceBound& pb : pieces_[l]) d = std::max(d, depthIn(pb.piece->planes.data(), pb.piece->planes.size(), local));
+          if (d > 0.0) cost += std::expm1(o_.rate * d);
+        }
+        continue;
+      }
+      // The planes moved to the world frame once per link (n' = R n, d' = d - n'.t), so that each
+      // cloud point is tested as it is stored, without a transform.
+      const Eigen::Matrix3d R = poses[l].q.toRotationMatrix();
+      const Vec3& t = poses[l].p;
+      planes.clear();
+      runs.clear();
+      balls.clear();
+      for (const PieceBound& pb : pieces_[l]) {
+        const std::size_t b = planes.size();
+        for (const auto& pl : pb.piece->planes) {
+          const Vec3 n = R * pl.head<3>();
+          planes.emplace_back(n.x(), n.y(), n.z(), pl[3] - n.dot(t));
+        }
+        runs.emplace_back(b, planes.size());
+        balls.emplace_back(poses[l].transform(pb.centre), square(pb.radius + grow));
+      }
+      const Vec3 c = poses[l].transform(link_balls_[l].first);
+      const double r = link_balls_[l].second + grow;
+      point_grid_->forEachNear(c, r, [&](const Vec3& p) {
+        if ((p - c).squaredNorm() > r * r) return;
+        double d = 0.0;
+        for (std::size_t k = 0; k < runs.size(); ++k) {
+          if ((p - balls[k].first).squaredNorm() > balls[k].second) continue;
+          d = std::max(d, depthIn(planes.data() + runs[k].first, runs[k].second - runs[k].first, p));
+        }
+        if (d > 0.0) cost += std::expm1(o_.rate * d);
+      });
+    }
+    return cost;
+  }
+  // The deepest point of the links below the table top (0 if none): point_sum's table term.
+  double tableDepth(const Pose* poses, const std::vector<std::vector<Vec3>>& points, double inflation) const {
+    double deepest = 0.0;
+    for (std::size_t l = 0; l < links_; ++l)
+      for (const Vec3& local : points[l]) deepest = std::max(deepest, inflation + scene_.table_height - poses[l].transform(local).z());
+    return deepest;
+  }
   void run(const ExpertBatch& b, double* out, bool reference) const {
+    if (o_.penetration == CollisionExpertOptions::Penetration::PointSum) return runPointSum(b, out, reference);
     const std::vector<PathOffset>& offsets = path_offsets_[static_cast<std::size_t>(b.type)];
     const Hand& hand = *scene_.hand;
     std::vector<Pose> path_poses;
@@ -443,6 +536,43 @@ class PreparedCollision : public PreparedExpert {
       out[k] = log_w;
     }
   }
+  // run() with point_sum: the same checks (the grasp, the approach points, the pre-grasp limit),
+  // each costing pointSumCost instead of the deepest penetration's e^{rate d} - 1.
+  // With floors (evaluateAbove): every term only lowers log W, so once it is below floors[k]
+  // the candidate stops with -inf; the others get evaluate()'s value, bit for bit (the same terms
+  // in the same order).
+  void runPointSum(const ExpertBatch& b, double* out, bool reference, const double* floors = nullptr) const {
+    const std::vector<PathOffset>& offsets = path_offsets_[static_cast<std::size_t>(b.type)];
+    const Hand& hand = *scene_.hand;
+    std::vector<Pose> path_poses;
+    for (std::size_t k = 0; k < b.size; ++k) {
+      const double floor = floors ? floors[k] : -INFINITY;
+      // A partial cost above `limit` already puts log W below the floor.
+      auto below = [&](double log_w) { return log_w < floor; };
+      double log_w = -pointSumCost(b.link_poses + k * links_, 0.0, reference, -floor);
+      for (std::size_t c = 0; c < o_.approach_points.size() && !below(log_w); ++c) {
+        if (o_.approach_weights[c] == 0.0) continue;
+        const Waypoint w = applyPathOffset(hand, b.grasps[k], offsets[c]);
+        hand.forwardKinematics(w.wrist, w.joints, path_poses);
+        double cost = pointSumCost(path_poses.data(), o_.approach_inflation[c], reference,
+                                   (log_w - floor) / o_.approach_weights[c]);
+        const double t = tableDepth(path_poses.data(), vertices_, o_.approach_inflation[c]);
+        if (t > 0) cost += std::expm1(o_.rate * t);
+        log_w -= o_.approach_weights[c] * cost;
+      }
+      if (below(log_w)) {
+        out[k] = -INFINITY;
+        continue;
+      }
+      if (o_.pregrasp_limit > 0) {
+        const Waypoint w = applyPathOffset(hand, b.grasps[k], pregrasp_offsets_[static_cast<std::size_t>(b.type)]);
+        hand.forwardKinematics(w.wrist, w.joints, path_poses);
+        if (depth(path_poses.data(), points_, 0.0, reference, true) > o_.pregrasp_limit)
+          log_w -= CollisionExpertOptions::kUnreachablePenalty;
+      }
+      out[k] = log_w;
+    }
+  }
   const PlanningScene& scene_;
   CollisionExpertOptions o_;
   std::vector<SurfaceFeature> features_;
@@ -453,6 +583,7 @@ class PreparedCollision : public PreparedExpert {
   std::vector<PathOffset> pregrasp_offsets_;            // [type]: the approach's start
   std::unique_ptr<PointGrid> point_grid_;              // with points_in_links
   std::vector<std::vector<PieceBound>> pieces_;        // [link]
+  std::vector<std::pair<Vec3, double>> link_balls_;    // [link]: centre (link frame), radius (< 0: no geometry)
   std::size_t links_ = 0;
 };
 

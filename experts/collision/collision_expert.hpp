@@ -27,6 +27,16 @@ struct CollisionExpertOptions {
   /// or a corner of the object pressed into a link's face between its test points, which in
   /// physics pushes the object away during the approach (docs/results.md).
   bool points_in_links = false;
+  /// How a check's penetration becomes a cost. Deepest (the paper's words for Eq. 24-25): one
+  /// depth per check, the deepest of the link test points (and, with points_in_links, of the
+  /// cloud points inside links), cost e^{rate d} - 1. PointSum (the original implementation's
+  /// behaviour, reference-parameters.md: "-w sum(exp(100 depth) - 1)"): the sum over every cloud
+  /// point inside a link (links inflated as at the check) of e^{rate d_p} - 1, d_p its depth
+  /// inside that link (the deepest over the link's pieces); the table below a path check adds its
+  /// own e^{rate d} - 1. Many shallow points then cost as much as one deep one: a link resting
+  /// 5 mm inside a seen surface pays for every point it covers, not for 5 mm once.
+  enum class Penetration { Deepest, PointSum };
+  Penetration penetration = Penetration::Deepest;
   /// Reachability of the pre-grasp (m; 0 = off): a grasp whose pre-grasp (the start of its
   /// transferred approach) puts a link deeper than this into the cloud or the table cannot be
   /// reached, and log W loses kUnreachablePenalty, which ranks it below every reachable grasp

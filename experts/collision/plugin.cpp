@@ -15,6 +15,10 @@ poegrasp::ParamSchema schema() {
   s.addDoubleList("approach_inflation", d.approach_inflation).withUnit("m").withDoc("link inflation at each approach check");
   s.addBool("points_in_links", d.points_in_links)
       .withDoc("also count cloud points inside a link, as deep as their distance to its nearest face");
+  s.addString("penetration", "deepest")
+      .oneOf({"deepest", "point_sum"})
+      .withDoc("deepest: e^{rate d} - 1 of the deepest penetration per check (the paper); point_sum: summed over "
+               "every cloud point inside a link (the original implementation)");
   s.addDouble("pregrasp_limit", d.pregrasp_limit).range(0, 0.05).withUnit("m")
       .withDoc("a pre-grasp deeper than this in the cloud or the table is unreachable: log W -= 1000 (0: off)");
   return s;
@@ -29,6 +33,8 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.approach_inflation = p.getDoubleList("approach_inflation");
   o.points_in_links = p.getBool("points_in_links");
   o.pregrasp_limit = p.getDouble("pregrasp_limit");
+  o.penetration = p.getString("penetration") == "point_sum" ? poegrasp::experts::CollisionExpertOptions::Penetration::PointSum
+                                                            : poegrasp::experts::CollisionExpertOptions::Penetration::Deepest;
   return std::make_shared<poegrasp::experts::CollisionExpert>(o);
 }
 }  // namespace

@@ -957,3 +957,101 @@ TEST(CollisionFast, PathPointsLieOnTheTransferredApproach) {
   }
   EXPECT_EQ((path.back().wrist.p - g.wrist.p).norm(), 0.0);
 }
+
+// point_sum (the original implementation's collision cost: a sum over the cloud points inside the
+// links): the grid gives the brute force's values up to the order of the sum, the approach checks
+// only add to the penalty, and evaluateAbove is evaluate() above its floor, bit for bit, and below
+// it where it stops early.
+TEST(CollisionFast, PointSumMatchesBruteForceAndStopsOnlyBelowItsFloor) {
+  const Fixture& f = fixture();
+  const PlanningScene scene = collisionScene(f);
+  experts::CollisionExpertOptions sum;
+  sum.penetration = experts::CollisionExpertOptions::Penetration::PointSum;
+  experts::CollisionExpertOptions with_path = sum;  // the default approach checks as well
+  sum.approach_points = {};
+  sum.approach_weights = {};
+  sum.approach_inflation = {};
+  const auto e = experts::CollisionExpert(sum).prepare(scene);
+  const auto path = experts::CollisionExpert(with_path).prepare(scene);
+  Rng rng(23);
+  const std::size_t links = static_cast<std::size_t>(f.hand->description().numLinks());
+  std::vector<Grasp> g(300);
+  std::vector<Pose> poses, one;
+  const Eigen::VectorXd q = f.model->types.at(0).configuration.grasp();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    Grasp& x = g[i];
+    x.type = 0;
+    x.wrist = Pose(Vec3(rng.normal(0, 0.06), rng.normal(0, 0.06), rng.uniform(0.0, 0.14)), rng.uniformRotation());
+    x.joints = q;
+    f.hand->forwardKinematics(x.wrist, q, one);
+    poses.insert(poses.end(), one.begin(), one.end());
+  }
+  ExpertBatch b{0, g.data(), g.size(), poses.data()};
+  std::vector<double> fast(g.size()), ref(g.size()), fast_path(g.size()), ref_path(g.size());
+  e->evaluate(b, fast.data());
+  e->evaluateReference(b, ref.data());
+  path->evaluate(b, fast_path.data());
+  path->evaluateReference(b, ref_path.data());
+  int penetrating = 0, many = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    EXPECT_NEAR(fast[i], ref[i], 1e-12 * (1.0 + std::abs(ref[i]))) << i;
+    EXPECT_NEAR(fast_path[i], ref_path[i], 1e-12 * (1.0 + std::abs(ref_path[i]))) << i;
+    EXPECT_LE(fast_path[i], fast[i] + 1e-12 * (1.0 + std::abs(fast[i]))) << i;  // the path only adds
+    EXPECT_LE(ref[i], 0.0);
+    penetrating += ref[i] < 0;
+    // Far more than one point's cost: a link resting inside the surface pays for every point.
+    many += ref[i] < -10.0 * std::expm1(sum.rate * 0.005);
+  }
+  EXPECT_GT(penetrating, 20);
+  EXPECT_GT(many, 5);
+  // evaluateAbove: floors straddling the values (a hair above and below, and far below).
+  std::vector<double> floors(g.size()), above(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double v = fast_path[i];
+    floors[i] = i % 3 == 0 ? v + 1e-9 * (1.0 + std::abs(v)) : i % 3 == 1 ? v - 1e-9 * (1.0 + std::abs(v)) : v - 100.0;
+  }
+  path->evaluateAbove(b, floors.data(), above.data());
+  int stopped = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (fast_path[i] >= floors[i]) {
+      EXPECT_EQ(above[i], fast_path[i]) << i;
+    } else {
+      EXPECT_LT(above[i], floors[i]) << i;
+      stopped += above[i] == -std::numeric_limits<double>::infinity();
+    }
+  }
+  EXPECT_GT(stopped, 0);
+}
+
+// A selection step with point_sum prunes through evaluateAbove; it keeps exactly the grasps, the
+// order and the values of the full evaluation.
+TEST(ObjectiveFast, SelectTopWithPointSumEqualsFullSelection) {
+  const Fixture& f = fixture();
+  experts::CollisionExpertOptions sum;
+  sum.penetration = experts::CollisionExpertOptions::Penetration::PointSum;
+  const std::vector<std::shared_ptr<const Expert>> experts{f.experts.at(0), f.experts.at(1),
+                                                           std::make_shared<experts::CollisionExpert>(sum)};
+  const Planner planner(f.hand, experts, {}, f.options);
+  const PlanningScene scene = planner.buildScene(f.model, f.features, 3);
+  ObjectiveOptions oo = f.options.objective;
+  oo.threads = 2;
+  const Objective objective(scene, experts, oo);
+  std::vector<Grasp> seeds = planner.seedGrasps(scene, 3000, 5);
+  objective.evaluateLikelihood(seeds);
+  std::vector<Grasp> all = seeds;
+  objective.evaluateSelection(all);
+  std::stable_sort(all.begin(), all.end(), [](const Grasp& a, const Grasp& b) {
+    if (a.log_normalised != b.log_normalised) return a.log_normalised > b.log_normalised;
+    return a.id < b.id;
+  });
+  for (const std::size_t keep : {std::size_t{30}, std::size_t{300}, std::size_t{1500}}) {
+    std::vector<Grasp> fast = seeds;
+    objective.selectTop(fast, keep);
+    ASSERT_EQ(fast.size(), keep);
+    for (std::size_t i = 0; i < keep; ++i) {
+      ASSERT_EQ(fast[i].id, all[i].id) << "keep " << keep << ", rank " << i;
+      EXPECT_EQ(fast[i].log_normalised, all[i].log_normalised);
+      EXPECT_EQ(fast[i].log_collision, all[i].log_collision);
+    }
+  }
+}

@@ -108,7 +108,10 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
   const bool selection = mode != Mode::Likelihood;
   const bool reference = mode == Mode::SelectionReference;
   const bool collision_only = mode == Mode::CollisionOnly;
-  const bool bounded = floors != nullptr;
+  // In CollisionOnly mode `floors` are floors of log_normalised (a selection step's threshold):
+  // a grasp whose W would put it below its floor may get any log W that does (selectTop drops it).
+  const bool bounded = floors != nullptr && !collision_only;
+  const bool collision_bounded = floors != nullptr && collision_only;
   const double ninf = -std::numeric_limits<double>::infinity();
   const double inf = std::numeric_limits<double>::infinity();
   const Hand& hand = *scene_.hand;
@@ -159,6 +162,18 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
         batch.cache = cache ? cache->experts_[e].get() : nullptr;
         if (reference) {
           prepared_[e]->evaluateReference(batch, values.data());
+        } else if (collision_bounded && terms_[e] == ExpertTerm::Collision) {
+          // This collision expert's floor: the grasp's floor less its value with the collision
+          // terms so far (later ones are <= 0, so they can only lower it further), with a slack
+          // for the rounding of the sum in normalised().
+          expert_floors.resize(n);
+          for (std::size_t k = 0; k < n; ++k) {
+            const Grasp& g = grasps[i + k];
+            const double rest = normalisedWith(g, g.log_collision);
+            const double f = floors[i + k] - rest - 1e-9 * (1.0 + std::abs(floors[i + k]) + std::abs(rest));
+            expert_floors[k] = std::isnan(f) ? -std::numeric_limits<double>::infinity() : f;
+          }
+          prepared_[e]->evaluateAbove(batch, expert_floors.data(), values.data());
         } else if (bounded && prepared_[e]->prunes()) {
           // This expert's floor: the grasp's floor less the exact terms so far and the bounds of
           // the likelihood experts still to come (+inf: already out, nothing to compute).
@@ -253,7 +268,7 @@ std::size_t Objective::selectTop(std::vector<Grasp>& grasps, std::size_t keep) c
   // grasps are grouped by type: experts take one-type batches.
   const std::size_t block = std::max<std::size_t>(512, keep / 8);
   // The keep best exact values so far (a min-heap); `threshold` is the keep-th best once full.
-  std::vector<double> best;
+  std::vector<double> best, floors;
   best.reserve(keep + 1);
   double threshold = ninf;
   std::size_t done = 0;
@@ -262,7 +277,15 @@ std::size_t Objective::selectTop(std::vector<Grasp>& grasps, std::size_t keep) c
     const std::size_t end = std::min(n, done + block);
     std::stable_sort(grasps.begin() + static_cast<std::ptrdiff_t>(done), grasps.begin() + static_cast<std::ptrdiff_t>(end),
                      [](const Grasp& a, const Grasp& b) { return a.type < b.type; });
-    evaluateRange(grasps, done, end, Mode::CollisionOnly);
+    // Once `keep` exact values are known, a grasp whose W puts it below the keep-th best cannot
+    // be kept: a collision expert may stop early on it (PreparedExpert::evaluateAbove), and it
+    // is ranked out below. The same grasps are kept as with every W exact.
+    if (keep > 0 && best.size() == keep) {
+      floors.assign(end, threshold);  // indexed like grasps
+      evaluateRange(grasps, done, end, Mode::CollisionOnly, floors.data());
+    } else {
+      evaluateRange(grasps, done, end, Mode::CollisionOnly);
+    }
     for (std::size_t i = done; i < end; ++i) {
       if (grasps[i].log_collision > 0.0)
         throw InternalError("objective: a collision expert returned log W = " + std::to_string(grasps[i].log_collision) +
