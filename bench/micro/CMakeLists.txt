@@ -8,3 +8,5 @@ if(benchmark_FOUND)
     target_link_libraries(poegrasp_micro_bench PRIVATE poegrasp::core benchmark::benchmark benchmark::benchmark_main)
   endif()
 endif()
+# The collision expert compiled in rounds as its plugin does (its clones: core/simd.hpp).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/experts/collision/collision_expert.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -176,6 +176,7 @@ struct CollisionBench {
   std::shared_ptr<const Hand> hand;
   PlanningScene scene;
   std::shared_ptr<const PreparedExpert> expert;
+  std::shared_ptr<const PreparedExpert> point_sum;  // penetration: point_sum (the original's cost)
   std::vector<Grasp> grasps;  // grouped by type
   std::vector<Pose> poses;    // their link poses, grasp-major
 };
@@ -201,12 +202,16 @@ const CollisionBench& collisionBench() {
       out.poses.insert(out.poses.end(), one.begin(), one.end());
     }
     out.expert = collision->prepare(out.scene);
+    experts::CollisionExpertOptions sum;
+    sum.penetration = experts::CollisionExpertOptions::Penetration::PointSum;
+    out.point_sum = experts::CollisionExpert(sum).prepare(out.scene);
     return out;
   }();
   return c;
 }
-void collisionExpert(benchmark::State& st, bool reference) {
+void collisionExpert(benchmark::State& st, bool reference, bool point_sum = false) {
   const CollisionBench& c = collisionBench();
+  const PreparedExpert& expert = point_sum ? *c.point_sum : *c.expert;
   const std::size_t links = static_cast<std::size_t>(c.hand->description().numLinks());
   // Batches of up to 64 grasps of one type, as the objective hands them over (the brute force:
   // one grasp in 50).
@@ -218,8 +223,8 @@ void collisionExpert(benchmark::State& st, bool reference) {
       std::size_t m = 1;
       while (m < batch_size && k + m < c.grasps.size() && c.grasps[k + m].type == c.grasps[k].type) ++m;
       ExpertBatch batch{c.grasps[k].type, &c.grasps[k], m, c.poses.data() + k * links};
-      if (reference) c.expert->evaluateReference(batch, out.data() + k);
-      else c.expert->evaluate(batch, out.data() + k);
+      if (reference) expert.evaluateReference(batch, out.data() + k);
+      else expert.evaluate(batch, out.data() + k);
       n += m;
       k += m - 1;
     }
@@ -304,6 +309,8 @@ BENCHMARK(queryDensityRealBounded)->Args({4, 0})->Args({8, 0})->Args({16, 0})->A
 BENCHMARK_CAPTURE(queryDensity, brute_force, true)->Args({5000, 5, 0})->Args({5000, 8, 0});
 BENCHMARK_CAPTURE(collisionExpert, grid, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(collisionExpert, brute_force, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(collisionExpert, point_sum_grid, false, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(collisionExpert, point_sum_brute_force, true, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK(collisionPrepare)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);

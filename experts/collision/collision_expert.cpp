@@ -7,6 +7,7 @@
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/parallel.hpp"
+#include "poegrasp/core/simd.hpp"
 #include "poegrasp/inference/approach.hpp"
 
 namespace poegrasp::experts {
@@ -277,7 +278,36 @@ class PointGrid {
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     pts_.resize(f.size());
     for (std::size_t i = 0; i < f.size(); ++i) pts_[fill[of[i]]++] = f[i].p;  // ascending ids per cell
+    for (int a = 0; a < 3; ++a) {
+      soa_[a].resize(pts_.size());
+      for (std::size_t i = 0; i < pts_.size(); ++i) soa_[a][i] = pts_[i][a];
+    }
+    cell_ = cell;
   }
+  /// Calls visit(lo, begin, end) for every non-empty cell overlapping the ball's bounding cube:
+  /// lo its lower corner (its side is cell()), [begin, end) its points in x(), y(), z().
+  template <class F>
+  void forEachCellNear(const Vec3& centre, double radius, F&& visit) const {
+    long a0[3], a1[3];
+    for (int a = 0; a < 3; ++a) {
+      if (!(centre[a] + radius >= lo_[a] && centre[a] - radius <= hi_[a])) return;  // also NaN
+      a0[a] = cellOf(centre - Vec3::Constant(radius), a);
+      a1[a] = cellOf(centre + Vec3::Constant(radius), a);
+    }
+    for (long i = a0[0]; i <= a1[0]; ++i)
+      for (long j = a0[1]; j <= a1[1]; ++j)
+        for (long k = a0[2]; k <= a1[2]; ++k) {
+          const std::size_t c = index(i, j, k);
+          if (start_[c] == start_[c + 1]) continue;
+          visit(Vec3(lo_[0] + static_cast<double>(i) * cell_, lo_[1] + static_cast<double>(j) * cell_,
+                     lo_[2] + static_cast<double>(k) * cell_),
+                start_[c], start_[c + 1]);
+        }
+  }
+  double cell() const { return cell_; }
+  const double* x() const { return soa_[0].data(); }
+  const double* y() const { return soa_[1].data(); }
+  const double* z() const { return soa_[2].data(); }
   /// Calls visit(p) for every point in the cells overlapping the ball (centre, radius).
   template <class F>
   void forEachNear(const Vec3& centre, double radius, F&& visit) const {
@@ -305,7 +335,30 @@ class PointGrid {
   long n_[3] = {1, 1, 1};
   std::vector<std::uint32_t> start_;
   std::vector<Vec3> pts_;
+  std::vector<double> soa_[3];  // pts_ as three arrays (the point_sum kernel's)
+  double cell_ = 0.0;
 };
+
+// point_sum's kernel: for n points (x, y, z arrays), d[i] = max(d[i], inflation - max_f (n_f.p_i +
+// d_f)) over one piece's planes (world frame): the depth inside that piece inflated by
+// `inflation` where positive. Plain loops over the points, which the compiler vectorises (and
+// clones for AVX2 / AVX-512, with the same values: no contraction, no reassociation).
+POEGRASP_HOT_CLONES void depthInPiece(const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                                      std::size_t n, const Eigen::Vector4d* planes, std::size_t np, double inflation,
+                                      double* __restrict m, double* __restrict d) {
+  for (std::size_t i = 0; i < n; ++i) m[i] = -INFINITY;
+  for (std::size_t f = 0; f < np; ++f) {
+    const double a = planes[f][0], b = planes[f][1], c = planes[f][2], e = planes[f][3];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = a * x[i] + b * y[i] + c * z[i] + e;
+      m[i] = m[i] < v ? v : m[i];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = inflation - m[i];
+    d[i] = d[i] < v ? v : d[i];
+  }
+}
 
 /// A link's convex piece for the inside test: its planes (link frame) and bounding sphere.
 struct PieceBound {
@@ -451,6 +504,7 @@ class PreparedCollision : public PreparedExpert {
     std::vector<Eigen::Vector4d> planes;  // the fast path's: one link's pieces' planes, world frame
     std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of each piece's planes
     std::vector<std::pair<Vec3, double>> balls;             // each piece's ball, world frame
+    std::vector<double> depth_, scratch_;                   // per point of a cell: its depth, a plane max
     for (std::size_t l = 0; l < links_ && !(cost > limit); ++l) {
       if (link_balls_[l].second < 0) continue;
       // The depth of a point inside a piece inflated by `inflation`: inflation less its largest
@@ -473,8 +527,9 @@ class PreparedCollision : public PreparedExpert {
         }
         continue;
       }
-      // The planes moved to the world frame once per link (n' = R n, d' = d - n'.t), so that each
-      // cloud point is tested as it is stored, without a transform.
+      // The planes moved to the world frame once per link (n' = R n, d' = d - n'.t), so that the
+      // cloud's points are tested as they are stored: cell by cell, each piece whose ball reaches
+      // the cell over all of the cell's points at once (depthInPiece).
       const Eigen::Matrix3d R = poses[l].q.toRotationMatrix();
       const Vec3& t = poses[l].p;
       planes.clear();
@@ -489,16 +544,25 @@ class PreparedCollision : public PreparedExpert {
         runs.emplace_back(b, planes.size());
         balls.emplace_back(poses[l].transform(pb.centre), square(pb.radius + grow));
       }
-      const Vec3 c = poses[l].transform(link_balls_[l].first);
-      const double r = link_balls_[l].second + grow;
-      point_grid_->forEachNear(c, r, [&](const Vec3& p) {
-        if ((p - c).squaredNorm() > r * r) return;
-        double d = 0.0;
+      const double h = point_grid_->cell();
+      point_grid_->forEachCellNear(poses[l].transform(link_balls_[l].first), link_balls_[l].second + grow,
+                                   [&](const Vec3& lo, std::uint32_t b, std::uint32_t e) {
+        const std::size_t n = e - b;
+        if (depth_.size() < n) depth_.resize(n), scratch_.resize(n);
+        bool any = false;
         for (std::size_t k = 0; k < runs.size(); ++k) {
-          if ((p - balls[k].first).squaredNorm() > balls[k].second) continue;
-          d = std::max(d, depthIn(planes.data() + runs[k].first, runs[k].second - runs[k].first, p));
+          // The piece's ball misses the cell's box: none of its points can be inside the piece.
+          double g2 = 0.0;
+          for (int a = 0; a < 3; ++a) g2 += square(std::max({0.0, lo[a] - balls[k].first[a], balls[k].first[a] - lo[a] - h}));
+          if (g2 > balls[k].second) continue;
+          if (!any) std::fill(depth_.begin(), depth_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+          any = true;
+          depthInPiece(point_grid_->x() + b, point_grid_->y() + b, point_grid_->z() + b, n, planes.data() + runs[k].first,
+                       runs[k].second - runs[k].first, inflation, scratch_.data(), depth_.data());
         }
-        if (d > 0.0) cost += std::expm1(o_.rate * d);
+        if (!any) return;
+        for (std::size_t i = 0; i < n; ++i)
+          if (depth_[i] > 0.0) cost += std::expm1(o_.rate * depth_[i]);
       });
     }
     return cost;

@@ -6,3 +6,5 @@ poegrasp_add_test(test_fast_paths SOURCES test_fast_paths.cpp
   ${PROJECT_SOURCE_DIR}/experts/collision/collision_expert.cpp
   ${PROJECT_SOURCE_DIR}/optimisers/simulated_annealing/simulated_annealing.cpp)
 target_include_directories(test_fast_paths PRIVATE ${PROJECT_SOURCE_DIR})
+# The collision expert compiled in rounds as its plugin does (its clones: core/simd.hpp).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/experts/collision/collision_expert.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -15,3 +15,5 @@ poegrasp_add_test(test_presets SOURCES test_presets.cpp)
 poegrasp_add_test(test_optimisers SOURCES test_optimisers.cpp)
 add_dependencies(test_optimisers poegrasp)
 add_dependencies(test_presets poegrasp)
+# The collision expert compiled in rounds as its plugin does (its clones: core/simd.hpp).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/experts/collision/collision_expert.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
