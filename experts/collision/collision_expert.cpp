@@ -493,8 +493,9 @@ class PreparedCollision : public PreparedExpert {
   }
   // point_sum's cost of one check: the sum over cloud points p inside a link inflated by
   // `inflation` of e^{rate d_p} - 1, d_p = inflation - (the point's largest plane value), the
-  // deepest over the link's pieces. The reference visits every point of the cloud, in index order;
-  // the grid only those in each link's ball, so the two sums differ by rounding alone.
+  // deepest over the link's pieces; the sum stops once it exceeds `limit`. The reference visits
+  // every point of the cloud in index order, in the link's frame; the fast path only the cells
+  // that a piece's ball reaches, in the world frame, so the two differ by rounding alone.
   double pointSumCost(const Pose* poses, double inflation, bool reference, double limit = INFINITY) const {
     double cost = 0.0;
     // Moving a piece's planes out by `inflation` moves its corners out by up to sqrt(3) times
@@ -504,11 +505,11 @@ class PreparedCollision : public PreparedExpert {
     std::vector<Eigen::Vector4d> planes;  // the fast path's: one link's pieces' planes, world frame
     std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of each piece's planes
     std::vector<std::pair<Vec3, double>> balls;             // each piece's ball, world frame
-    std::vector<double> depth_, scratch_;                   // per point of a cell: its depth, a plane max
+    std::vector<double> depths, plane_max;                  // per point of a cell: its depth, its largest plane value
     for (std::size_t l = 0; l < links_ && !(cost > limit); ++l) {
       if (link_balls_[l].second < 0) continue;
-      // The depth of a point inside a piece inflated by `inflation`: inflation less its largest
-      // plane value, the scan stopping at the first plane it is outside of; deepest over pieces.
+      // The reference's depth of a point inside a piece inflated by `inflation`: inflation less its
+      // largest plane value (the scan may stop at the first plane it is outside of).
       auto depthIn = [&](const Eigen::Vector4d* pl, std::size_t count, const Vec3& x) {
         double m = -INFINITY;
         for (std::size_t f = 0; f < count; ++f) {
@@ -548,21 +549,21 @@ class PreparedCollision : public PreparedExpert {
       point_grid_->forEachCellNear(poses[l].transform(link_balls_[l].first), link_balls_[l].second + grow,
                                    [&](const Vec3& lo, std::uint32_t b, std::uint32_t e) {
         const std::size_t n = e - b;
-        if (depth_.size() < n) depth_.resize(n), scratch_.resize(n);
+        if (depths.size() < n) depths.resize(n), plane_max.resize(n);
         bool any = false;
         for (std::size_t k = 0; k < runs.size(); ++k) {
           // The piece's ball misses the cell's box: none of its points can be inside the piece.
           double g2 = 0.0;
           for (int a = 0; a < 3; ++a) g2 += square(std::max({0.0, lo[a] - balls[k].first[a], balls[k].first[a] - lo[a] - h}));
           if (g2 > balls[k].second) continue;
-          if (!any) std::fill(depth_.begin(), depth_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+          if (!any) std::fill(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
           any = true;
           depthInPiece(point_grid_->x() + b, point_grid_->y() + b, point_grid_->z() + b, n, planes.data() + runs[k].first,
-                       runs[k].second - runs[k].first, inflation, scratch_.data(), depth_.data());
+                       runs[k].second - runs[k].first, inflation, plane_max.data(), depths.data());
         }
         if (!any) return;
         for (std::size_t i = 0; i < n; ++i)
-          if (depth_[i] > 0.0) cost += std::expm1(o_.rate * depth_[i]);
+          if (depths[i] > 0.0) cost += std::expm1(o_.rate * depths[i]);
       });
     }
     return cost;
@@ -611,7 +612,7 @@ class PreparedCollision : public PreparedExpert {
     std::vector<Pose> path_poses;
     for (std::size_t k = 0; k < b.size; ++k) {
       const double floor = floors ? floors[k] : -INFINITY;
-      // A partial cost above `limit` already puts log W below the floor.
+      // Each check's sum is told how much cost would put log W below the floor (its `limit`).
       auto below = [&](double log_w) { return log_w < floor; };
       double log_w = -pointSumCost(b.link_poses + k * links_, 0.0, reference, -floor);
       for (std::size_t c = 0; c < o_.approach_points.size() && !below(log_w); ++c) {
@@ -645,7 +646,7 @@ class PreparedCollision : public PreparedExpert {
   std::vector<std::vector<Vec3>> points_, vertices_;
   std::vector<std::vector<PathOffset>> path_offsets_;  // [type][approach point]
   std::vector<PathOffset> pregrasp_offsets_;            // [type]: the approach's start
-  std::unique_ptr<PointGrid> point_grid_;              // with points_in_links
+  std::unique_ptr<PointGrid> point_grid_;              // with points_in_links or point_sum
   std::vector<std::vector<PieceBound>> pieces_;        // [link]
   std::vector<std::pair<Vec3, double>> link_balls_;    // [link]: centre (link frame), radius (< 0: no geometry)
   std::size_t links_ = 0;
