@@ -34,7 +34,9 @@ struct CollisionExpertOptions {
   /// point inside a link (links inflated as at the check) of e^{rate d_p} - 1, d_p its depth
   /// inside that link (the deepest over the link's pieces); the table below a path check adds its
   /// own e^{rate d} - 1. Many shallow points then cost as much as one deep one: a link resting
-  /// 5 mm inside a seen surface pays for every point it covers, not for 5 mm once.
+  /// 5 mm inside a seen surface pays for every point it covers, not for 5 mm once. With
+  /// PointSum, points_in_links affects only the pre-grasp reachability test (pregrasp_limit),
+  /// which stays a deepest-penetration test.
   enum class Penetration { Deepest, PointSum };
   Penetration penetration = Penetration::Deepest;
   /// Reachability of the pre-grasp (m; 0 = off): a grasp whose pre-grasp (the start of its
