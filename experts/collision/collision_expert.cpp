@@ -311,18 +311,9 @@ class PointGrid {
   /// Calls visit(p) for every point in the cells overlapping the ball (centre, radius).
   template <class F>
   void forEachNear(const Vec3& centre, double radius, F&& visit) const {
-    long a0[3], a1[3];
-    for (int a = 0; a < 3; ++a) {
-      if (!(centre[a] + radius >= lo_[a] && centre[a] - radius <= hi_[a])) return;  // also NaN
-      a0[a] = cellOf(centre - Vec3::Constant(radius), a);
-      a1[a] = cellOf(centre + Vec3::Constant(radius), a);
-    }
-    for (long i = a0[0]; i <= a1[0]; ++i)
-      for (long j = a0[1]; j <= a1[1]; ++j)
-        for (long k = a0[2]; k <= a1[2]; ++k) {
-          const std::size_t c = index(i, j, k);
-          for (std::uint32_t t = start_[c]; t < start_[c + 1]; ++t) visit(pts_[t]);
-        }
+    forEachCellNear(centre, radius, [&](const Vec3&, std::uint32_t b, std::uint32_t e) {
+      for (std::uint32_t t = b; t < e; ++t) visit(pts_[t]);
+    });
   }
 
  private:
@@ -423,12 +414,8 @@ class PreparedCollision : public PreparedExpert {
   }
   void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false); }
   void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true); }
-  // point_sum stops summing once log W is below the floor (its costs only add up); deepest
-  // computes every value (its checks are few and cheap).
-  void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override {
-    if (o_.penetration == CollisionExpertOptions::Penetration::PointSum) return runPointSum(b, out, false, floors);
-    run(b, out, false);
-  }
+  // Stops once log W is below the floor: its terms only add up (point_sum also within a check).
+  void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override { run(b, out, false, floors); }
 
  private:
   // The deepest penetration (>= 0) of the links, inflated by `inflation` (a point counts as
@@ -496,16 +483,24 @@ class PreparedCollision : public PreparedExpert {
   // deepest over the link's pieces; the sum stops once it exceeds `limit`. The reference visits
   // every point of the cloud in index order, in the link's frame; the fast path only the cells
   // that a piece's ball reaches, in the world frame, so the two differ by rounding alone.
-  double pointSumCost(const Pose* poses, double inflation, bool reference, double limit = INFINITY) const {
+  // The fast path's working storage, kept by run() across its candidates and checks.
+  struct SumScratch {
+    std::vector<Eigen::Vector4d> planes;               // one link's pieces' planes, world frame
+    std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of each piece's planes
+    std::vector<std::pair<Vec3, double>> balls;        // each piece's ball, world frame
+    std::vector<double> depths, plane_max;             // per point of a cell: its depth, its largest plane value
+  };
+  double pointSumCost(const Pose* poses, double inflation, bool reference, double limit, SumScratch& scratch) const {
     double cost = 0.0;
     // Moving a piece's planes out by `inflation` moves its corners out by up to sqrt(3) times
     // that for the boxes and frusta of a hand's links: balls of radius r + 2 inflation hold the
     // inflated pieces, so the fast path skips only points outside them.
     const double grow = 2.0 * inflation;
-    std::vector<Eigen::Vector4d> planes;  // the fast path's: one link's pieces' planes, world frame
-    std::vector<std::pair<std::size_t, std::size_t>> runs;  // [begin, end) of each piece's planes
-    std::vector<std::pair<Vec3, double>> balls;             // each piece's ball, world frame
-    std::vector<double> depths, plane_max;                  // per point of a cell: its depth, its largest plane value
+    auto& planes = scratch.planes;
+    auto& runs = scratch.runs;
+    auto& balls = scratch.balls;
+    auto& depths = scratch.depths;
+    auto& plane_max = scratch.plane_max;
     for (std::size_t l = 0; l < links_ && !(cost > limit); ++l) {
       if (link_balls_[l].second < 0) continue;
       // The reference's depth of a point inside a piece inflated by `inflation`: inflation less its
@@ -575,55 +570,42 @@ class PreparedCollision : public PreparedExpert {
       for (const Vec3& local : points[l]) deepest = std::max(deepest, inflation + scene_.table_height - poses[l].transform(local).z());
     return deepest;
   }
-  void run(const ExpertBatch& b, double* out, bool reference) const {
-    if (o_.penetration == CollisionExpertOptions::Penetration::PointSum) return runPointSum(b, out, reference);
-    const std::vector<PathOffset>& offsets = path_offsets_[static_cast<std::size_t>(b.type)];
-    const Hand& hand = *scene_.hand;
-    std::vector<Pose> path_poses;
-    for (std::size_t k = 0; k < b.size; ++k) {
-      // Eq. 24-25 at the grasp: log W = -(e^{rate d} - 1), 0 without penetration.
-      double log_w = -std::expm1(o_.rate * depth(b.link_poses + k * links_, points_, 0.0, reference));
-      // The same along the approach path, weighted, with inflated links (the original's checks),
-      // and against the table: a pre-grasp through the table cannot be executed either.
-      for (std::size_t c = 0; c < o_.approach_points.size(); ++c) {
-        if (o_.approach_weights[c] == 0.0) continue;
-        const Waypoint w = applyPathOffset(hand, b.grasps[k], offsets[c]);
-        hand.forwardKinematics(w.wrist, w.joints, path_poses);
-        const double d = depth(path_poses.data(), vertices_, o_.approach_inflation[c], reference, true);
-        if (d > 0) log_w -= o_.approach_weights[c] * std::expm1(o_.rate * d);
-      }
-      if (o_.pregrasp_limit > 0) {
-        const Waypoint w = applyPathOffset(hand, b.grasps[k], pregrasp_offsets_[static_cast<std::size_t>(b.type)]);
-        hand.forwardKinematics(w.wrist, w.joints, path_poses);
-        if (depth(path_poses.data(), points_, 0.0, reference, true) > o_.pregrasp_limit)
-          log_w -= CollisionExpertOptions::kUnreachablePenalty;
-      }
-      out[k] = log_w;
+  // One check's cost: the deepest penetration's e^{rate d} - 1 (of `deepest_points`, the table
+  // counted with `table`), or point_sum's sum (which may stop once above `limit`), plus the
+  // table's own term on a path check.
+  double checkCost(const Pose* poses, const std::vector<std::vector<Vec3>>& deepest_points, double inflation, bool table,
+                   bool reference, double limit, SumScratch& scratch) const {
+    if (o_.penetration == CollisionExpertOptions::Penetration::Deepest)
+      return std::expm1(o_.rate * depth(poses, deepest_points, inflation, reference, table));
+    double cost = pointSumCost(poses, inflation, reference, limit, scratch);
+    if (table) {
+      const double t = tableDepth(poses, vertices_, inflation);
+      if (t > 0) cost += std::expm1(o_.rate * t);
     }
+    return cost;
   }
-  // run() with point_sum: the same checks (the grasp, the approach points, the pre-grasp limit),
-  // each costing pointSumCost instead of the deepest penetration's e^{rate d} - 1.
+  // Eq. 24-25 at the grasp (log W = -cost, 0 without penetration), the same along the approach
+  // path, weighted, with inflated links (the original's checks) and against the table (a
+  // pre-grasp through the table cannot be executed either), and the pre-grasp limit.
   // With floors (evaluateAbove): every term only lowers log W, so once it is below floors[k]
-  // the candidate stops with -inf; the others get evaluate()'s value, bit for bit (the same terms
-  // in the same order).
-  void runPointSum(const ExpertBatch& b, double* out, bool reference, const double* floors = nullptr) const {
+  // the candidate stops with -inf; the others get evaluate()'s value, bit for bit (the same
+  // terms in the same order).
+  void run(const ExpertBatch& b, double* out, bool reference, const double* floors = nullptr) const {
     const std::vector<PathOffset>& offsets = path_offsets_[static_cast<std::size_t>(b.type)];
     const Hand& hand = *scene_.hand;
     std::vector<Pose> path_poses;
+    SumScratch scratch;
     for (std::size_t k = 0; k < b.size; ++k) {
       const double floor = floors ? floors[k] : -INFINITY;
-      // Each check's sum is told how much cost would put log W below the floor (its `limit`).
+      // Each check is told how much cost would put log W below the floor (its `limit`).
       auto below = [&](double log_w) { return log_w < floor; };
-      double log_w = -pointSumCost(b.link_poses + k * links_, 0.0, reference, -floor);
+      double log_w = -checkCost(b.link_poses + k * links_, points_, 0.0, false, reference, -floor, scratch);
       for (std::size_t c = 0; c < o_.approach_points.size() && !below(log_w); ++c) {
         if (o_.approach_weights[c] == 0.0) continue;
         const Waypoint w = applyPathOffset(hand, b.grasps[k], offsets[c]);
         hand.forwardKinematics(w.wrist, w.joints, path_poses);
-        double cost = pointSumCost(path_poses.data(), o_.approach_inflation[c], reference,
-                                   (log_w - floor) / o_.approach_weights[c]);
-        const double t = tableDepth(path_poses.data(), vertices_, o_.approach_inflation[c]);
-        if (t > 0) cost += std::expm1(o_.rate * t);
-        log_w -= o_.approach_weights[c] * cost;
+        log_w -= o_.approach_weights[c] * checkCost(path_poses.data(), vertices_, o_.approach_inflation[c], true, reference,
+                                                    (log_w - floor) / o_.approach_weights[c], scratch);
       }
       if (below(log_w)) {
         out[k] = -INFINITY;
