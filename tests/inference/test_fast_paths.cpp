@@ -267,30 +267,49 @@ TEST(ContactModelFast, MarginalAndConditionalMatchReference) {
   KernelBandwidth bw;
   bw.sigma_r = Eigen::Vector2d(5.0, 6.0);
   const ContactModel m(0, "link", ks, bw);
+  int draws = 0, single_precision_mismatches = 0;
   for (int i = 0; i < 200; ++i) {
     const Eigen::Vector2d r(rng.normal(20, 40), rng.normal(0, 40));
     const double ref = m.logMarginalReference(r);
     expectClose(m.logMarginal(r), ref, 1e-12);
     for (double scale : {1.0, 4.0}) {
-      // Without and with the scratch buffer (one exp per kernel, terms shifted by a bound).
+      // Without the scratch buffers (double precision: the reference's values and picks up to
+      // rounding) and with them (single precision: Alg. 1's fast pass).
       for (bool with_scratch : {false, true}) {
         Rng a(100, static_cast<std::uint64_t>(i)), b(100, static_cast<std::uint64_t>(i));
         Pose ua, ub;
         double log_m = 0.0;
-        std::vector<double> scratch;
+        ContactModel::Scratch scratch;
         const bool fa = m.sampleConditional(r, a, ua, scale, &log_m, with_scratch ? &scratch : nullptr),
                    fb = m.sampleConditionalReference(r, b, ub, scale);
         ASSERT_EQ(fa, fb);
-        // The marginal returned from the same pass is M(r) at the scale's bandwidth (Alg. 1's weight).
-        if (fa && scale == 1.0) expectClose(log_m, ref, 1e-12);
-        if (fa) {
-          // Same kernel picked, same perturbation: identical sample.
-          EXPECT_NEAR((ua.p - ub.p).norm(), 0.0, 1e-12);
-          EXPECT_NEAR(quatAngle(ua.q, ub.q), 0.0, 1e-6);
+        // The marginal returned from the same pass is M(r) at the scale's bandwidth (Alg. 1's
+        // weight): to rounding in double; in single precision each term moves by ~1e-7 relative
+        // (its exponent, at most ~15 for the terms that count, to 6e-8 relative), hence 2e-6.
+        if (fa && scale == 1.0) {
+          // The terms' exponents are t_j - bound <= 0, dominated by about log M - bound: the
+          // error grows with that distance (6e-8 relative), e.g. 1e-6 + 3e-6 at M = e^-10 bound.
+          // log M <= log of the Gaussian's peak (the weights sum to 1).
+          const double bound = -std::log(5.0) - std::log(6.0) - std::log(2.0 * M_PI);
+          if (with_scratch) EXPECT_NEAR(log_m, ref, 1e-6 + 3e-7 * std::max(0.0, bound - ref)) << "bound - log M " << bound - ref;
+          else expectClose(log_m, ref, 1e-12);
+        }
+        if (!fa) continue;
+        // Same kernel picked, same perturbation: identical sample. In single precision the pick
+        // differs only where the uniform falls within ~1e-6 of a cumulative weight: a chance of
+        // ~1e-6 a draw, so at most one of these 400 (none with these seeds).
+        const bool same = (ua.p - ub.p).norm() < 1e-12 && quatAngle(ua.q, ub.q) < 1e-6;
+        if (with_scratch) {
+          ++draws;
+          single_precision_mismatches += same ? 0 : 1;
+        } else {
+          EXPECT_TRUE(same) << "draw " << i << " scale " << scale;
         }
       }
     }
   }
+  EXPECT_GT(draws, 300);
+  EXPECT_LE(single_precision_mismatches, 1);
 }
 
 namespace {

@@ -115,3 +115,22 @@ TEST(FastExp, MatchesStdExpToAFewUlp) {
   EXPECT_EQ(poegrasp::expNonPositive(-800.0), 0.0);
   EXPECT_EQ(poegrasp::expNonPositive(std::nan("")), 0.0);
 }
+
+// The single-precision exp of Alg. 1's mixture weights against std::exp over the range it serves
+// (terms relative to the largest: -80 to 0). Its degree-6 polynomial leaves 1.3e-7 relative and
+// single precision's rounding of the argument and the result ~1e-7 more.
+TEST(FastExp, SinglePrecisionMatchesStdExpTo3e7) {
+  double worst = 0.0;
+  for (int i = 0; i <= 200000; ++i) {
+    const float x = static_cast<float>(-80.0 * i / 200000.0);
+    const double ref = std::exp(static_cast<double>(x)), got = poegrasp::expNonPositiveF(x);
+    worst = std::max(worst, std::abs(got - ref) / ref);
+  }
+  EXPECT_LT(worst, 3e-7);
+  EXPECT_GT(worst, 1e-9);  // it is the single-precision path
+  EXPECT_EQ(poegrasp::expNonPositiveF(0.0f), 1.0f);
+  // Below -80 (and NaN) the argument is -80: e^-80, never subnormal.
+  EXPECT_NEAR(poegrasp::expNonPositiveF(-1000.0f), std::exp(-80.0), 1e-6 * std::exp(-80.0));
+  EXPECT_NEAR(poegrasp::expNonPositiveF(std::nanf("")), std::exp(-80.0), 1e-6 * std::exp(-80.0));
+  EXPECT_TRUE(std::isnormal(poegrasp::expNonPositiveF(-std::numeric_limits<float>::infinity())));
+}

@@ -47,9 +47,16 @@ PlanningScene Planner::buildScene(std::shared_ptr<const ModelFile> model, const 
     scene.densities[g].resize(model->types[g].contacts.size());
     for (std::size_t i = 0; i < model->types[g].contacts.size(); ++i) jobs.emplace_back(g, i);
   }
-  // One density per claim (each takes ~70 ms; Objective::parallelFor's blocks of >= 32 would keep
-  // the ~50 of a plan on one thread). Each job writes only its own slot, so the scene is
-  // identical for any thread count (test_fast_paths).
+  // The costliest first (Alg. 1 scans the contact model's kernels for each of its K_Q samples),
+  // so the last claims are short and the threads finish together. A stable sort: the order of
+  // ties does not depend on anything but the model.
+  std::stable_sort(jobs.begin(), jobs.end(), [&](const auto& x, const auto& y) {
+    return model->types[x.first].contacts[x.second].kernels().size() >
+           model->types[y.first].contacts[y.second].kernels().size();
+  });
+  // One density per claim (2-10 ms each with one view; Objective::parallelFor's blocks of >= 32
+  // would keep the ~50 of a plan on one thread). Each job writes only its own slot, so the scene
+  // is identical for any thread count (test_fast_paths).
   parallelBlocks(static_cast<std::size_t>(std::max(1, options_.objective.threads)), jobs.size(), 1,
                  [&](std::size_t b, std::size_t e) {
                    for (std::size_t k = b; k < e; ++k) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/simd.hpp"
@@ -62,6 +63,62 @@ constexpr int kStackSize = 128;  // > tree depth + 1 (median splits: depth <= 18
 using Vec4 = Eigen::Vector4d;
 inline double square(double x) { return x * x; }
 Vec4 wxyz(const Quat& q) { return Vec4(q.w(), q.x(), q.y(), q.z()); }
+
+// A split key rounded to single precision (any split is a valid one, and 1e-8 m or 1e-7 in a
+// quaternion's dot product is far below the kernels' spacing) packed above the kernel's index:
+// one integer that orders by key, then index, a strict total order (the set of the k smallest is
+// unique) compared in one instruction.
+using Keyed = std::uint64_t;
+inline Keyed packKey(double key, std::uint32_t j) {
+  const float f = static_cast<float>(key);
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  bits = (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);  // IEEE order as unsigned order
+  return (static_cast<std::uint64_t>(bits) << 32) | j;
+}
+inline bool keyedLess(Keyed x, Keyed y) { return x < y; }
+
+// Puts the k smallest of a[0, n) first (in some order) and the k-th smallest at a[k]: quickselect
+// with a branch-free Lomuto partition (every element is swapped; the boundary advances by the
+// comparison's result). std::nth_element's branch on each comparison is mispredicted about half
+// the time on these keys; it was most of buildTree's time (docs/performance.md, Update 13).
+void selectKth(Keyed* a, std::size_t n, std::size_t k) {
+  std::size_t lo = 0, hi = n;
+  while (hi - lo > 16) {
+    std::size_t m = lo + (hi - lo) / 2;
+    if (hi - lo > 256) {
+      // The pivot from a sample of 15, the one at k's relative rank in it, so that the
+      // partition ends near k and the next range is a fraction of this one (Floyd and Rivest's
+      // idea).
+      std::size_t pos[15];
+      for (int t = 0; t < 15; ++t) pos[t] = lo + (hi - lo) * static_cast<std::size_t>(2 * t + 1) / 30;
+      for (int t = 1; t < 15; ++t)
+        for (int u = t; u > 0 && keyedLess(a[pos[u]], a[pos[u - 1]]); --u) std::swap(pos[u], pos[u - 1]);
+      m = pos[std::min<std::size_t>(14, (k - lo) * 15 / (hi - lo))];
+    } else {  // the median of three
+      if (keyedLess(a[m], a[lo])) std::swap(a[m], a[lo]);
+      if (keyedLess(a[hi - 1], a[m])) {
+        std::swap(a[hi - 1], a[m]);
+        if (keyedLess(a[m], a[lo])) std::swap(a[m], a[lo]);
+      }
+    }
+    std::swap(a[m], a[hi - 1]);  // the pivot at the end
+    const Keyed pivot = a[hi - 1];
+    std::size_t store = lo;
+    for (std::size_t i = lo; i + 1 < hi; ++i) {
+      const Keyed x = a[i];
+      a[i] = a[store];
+      a[store] = x;
+      store += keyedLess(x, pivot) ? 1 : 0;
+    }
+    std::swap(a[store], a[hi - 1]);
+    if (k < store) hi = store;
+    else if (k > store) lo = store + 1;
+    else return;
+  }
+  for (std::size_t i = lo + 1; i < hi; ++i)  // insertion sort of the last few
+    for (std::size_t t = i; t > lo && keyedLess(a[t], a[t - 1]); --t) std::swap(a[t], a[t - 1]);
+}
 }  // namespace
 
 // For a kernel of node n: |dp| >= the distance from s to the box, and, with theta the angle from
@@ -92,6 +149,7 @@ void QueryDensity::buildTree() {
   for (std::size_t j = 0; j < n; ++j) idx[j] = static_cast<std::uint32_t>(j);
   std::vector<Vec4> quats(n);
   for (std::size_t j = 0; j < n; ++j) quats[j] = wxyz(poses_[j].q);
+  std::vector<Keyed> keyed;  // (split key, kernel) of the node being split
   nodes_.clear();
   nodes_.reserve(4 * (n / kLeafSize + 1));
   Node root;
@@ -99,6 +157,7 @@ void QueryDensity::buildTree() {
   root.end = static_cast<std::uint32_t>(n);
   nodes_.push_back(root);
   std::vector<std::size_t> pending{0};
+  std::vector<Vec4, Eigen::aligned_allocator<Vec4>> parent_axis(1, Vec4::Zero());  // per node: its parent's mean
   while (!pending.empty()) {
     const std::size_t id = pending.back();
     pending.pop_back();
@@ -113,11 +172,18 @@ void QueryDensity::buildTree() {
       nd.hi[d] = std::nextafter(static_cast<float>(box.max()[d]), INFINITY);
     }
     // Cone axis: the mean of the orientations, each with its sign aligned to the current axis
-    // (two passes from the first kernel's); any axis gives a valid bound, a central one a tight one.
-    Vec4 c = quats[idx[b]];
-    for (int pass = 0; pass < 2; ++pass) {
+    // (at the root two passes from the first kernel's; below, one from the parent's mean, which
+    // already aligns the signs of every kernel of its cone); any axis gives a valid bound, a
+    // central one a tight one.
+    Vec4 c = id == 0 ? quats[idx[b]] : parent_axis[id];
+    for (int pass = 0, passes = id == 0 ? 2 : 1; pass < passes; ++pass) {
       Vec4 m = Vec4::Zero();
-      for (std::uint32_t k = b; k < e; ++k) m += c.dot(quats[idx[k]]) >= 0 ? quats[idx[k]] : Vec4(-quats[idx[k]]);
+      for (std::uint32_t k = b; k < e; ++k) {
+        // A sign, not a select of q or -q: no branch to mispredict (the signs are random);
+        // times +-1 is exact.
+        const Vec4& q = quats[idx[k]];
+        m += std::copysign(1.0, c.dot(q)) * q;
+      }
       if (m.norm() > 1e-12) c = m.normalized();
     }
     // The stored axis is c in single precision scaled to a norm >= 1, so that |c.s| over-estimates
@@ -162,15 +228,15 @@ void QueryDensity::buildTree() {
         qa = farthest(c);
         qb = farthest(qa);
       }
-      auto key = [&](std::uint32_t j) {
-        if (dim < 3) return poses_[j].p[dim];
-        return std::abs(quats[j].dot(qb)) - std::abs(quats[j].dot(qa));
-      };
+      // Each kernel's key computed once (not twice per comparison) and selected beside its index.
+      keyed.resize(e - b);
+      for (std::uint32_t k = b; k < e; ++k) {
+        const std::uint32_t j = idx[k];
+        keyed[k - b] = packKey(dim < 3 ? poses_[j].p[dim] : std::abs(quats[j].dot(qb)) - std::abs(quats[j].dot(qa)), j);
+      }
       const std::uint32_t mid = b + (e - b) / 2;
-      std::nth_element(idx.begin() + b, idx.begin() + mid, idx.begin() + e, [&](std::uint32_t x, std::uint32_t y) {
-        const double kx = key(x), ky = key(y);
-        return kx < ky || (kx == ky && x < y);
-      });
+      selectKth(keyed.data(), e - b, mid - b);
+      for (std::uint32_t k = b; k < e; ++k) idx[k] = static_cast<std::uint32_t>(keyed[k - b]);
       Node l, r;
       l.begin = b;
       l.end = mid;
@@ -179,6 +245,8 @@ void QueryDensity::buildTree() {
       nd.left = static_cast<std::int32_t>(nodes_.size());
       nodes_.push_back(l);
       nodes_.push_back(r);
+      parent_axis.resize(nodes_.size());
+      parent_axis[static_cast<std::size_t>(nd.left)] = parent_axis[static_cast<std::size_t>(nd.left) + 1] = c;
       pending.push_back(static_cast<std::size_t>(nd.left) + 1);
       pending.push_back(static_cast<std::size_t>(nd.left));
     }
@@ -187,34 +255,34 @@ void QueryDensity::buildTree() {
   const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
   origin_ = Vec3(0.5 * (double(nodes_[0].lo[0]) + nodes_[0].hi[0]), 0.5 * (double(nodes_[0].lo[1]) + nodes_[0].hi[1]),
                  0.5 * (double(nodes_[0].lo[2]) + nodes_[0].hi[2]));
-  // Leaf-blocked structure of arrays: leaf [b, e) holds its m = e - b kernels' P_x, P_y, P_z,
-  // Q_w, Q_x, Q_y, Q_z and c as eight runs of m doubles at block_[8 b]: one contiguous stretch
-  // per leaf (prefetched as one stream) that the distance loop reads with unit stride.
-  block_.assign(8 * n, 0.0);
-  lw_.resize(n);
+  // Rows (rows_): each kernel's eight figures P = 2 a (p - origin_), Q = kappa q and c, in tree
+  // order. Leaf-blocked structure of arrays (block_): leaf [b, e) holds its m = e - b kernels'
+  // P_x, P_y, P_z, Q_w, Q_x, Q_y, Q_z and c as eight runs of m doubles at block_[8 b]: one
+  // contiguous stretch per leaf (prefetched as one stream) that the distance loop reads with unit
+  // stride. Both are appended in order, not zero-filled and then overwritten (two 8 n arrays a
+  // density, written once).
   order_ = idx;
-  for (const Node& leaf : nodes_) {
-    if (leaf.left >= 0) continue;
-    const std::uint32_t m = leaf.end - leaf.begin;
-    double* base = &block_[8 * static_cast<std::size_t>(leaf.begin)];
-    for (std::uint32_t i = 0; i < m; ++i) {
-      const std::uint32_t j = idx[leaf.begin + i];
-      const Pose& k = poses_[j];
-      const Vec3 p = k.p - origin_;
-      const double v[8] = {2.0 * a * p.x(), 2.0 * a * p.y(), 2.0 * a * p.z(), kappa_ * k.q.w(),
-                           kappa_ * k.q.x(), kappa_ * k.q.y(), kappa_ * k.q.z(), a * p.squaredNorm() + kappa_};
-      for (int comp = 0; comp < 8; ++comp) base[comp * m + i] = v[comp];
-    }
+  lw_.clear();
+  lw_.reserve(n);
+  for (std::size_t at = 0; at < n; ++at) lw_.push_back(log_weights_[idx[at]]);
+  rows_.clear();
+  rows_.reserve(8 * n);
+  for (std::size_t at = 0; at < n; ++at) {
+    const Pose& k = poses_[idx[at]];
+    const Vec3 p = k.p - origin_;
+    const double v[8] = {2.0 * a * p.x(), 2.0 * a * p.y(), 2.0 * a * p.z(), kappa_ * k.q.w(),
+                         kappa_ * k.q.x(), kappa_ * k.q.y(), kappa_ * k.q.z(), a * p.squaredNorm() + kappa_};
+    rows_.insert(rows_.end(), v, v + 8);
   }
-  for (std::size_t at = 0; at < n; ++at) lw_[at] = log_weights_[idx[at]];
-  rows_.assign(8 * n, 0.0);
-  for (const Node& leaf : nodes_) {
-    if (leaf.left >= 0) continue;
-    const std::uint32_t m = leaf.end - leaf.begin;
-    const double* base = &block_[8 * static_cast<std::size_t>(leaf.begin)];
-    for (std::uint32_t i = 0; i < m; ++i)
-      for (int comp = 0; comp < 8; ++comp) rows_[8 * (static_cast<std::size_t>(leaf.begin) + i) + comp] = base[comp * m + i];
-  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> leaves;  // [begin, end), in tree order
+  for (const Node& leaf : nodes_)
+    if (leaf.left < 0) leaves.emplace_back(leaf.begin, leaf.end);
+  std::sort(leaves.begin(), leaves.end());
+  block_.clear();
+  block_.reserve(8 * n);
+  for (const auto& [lb, le] : leaves)
+    for (int comp = 0; comp < 8; ++comp)
+      for (std::uint32_t at = lb; at < le; ++at) block_.push_back(rows_[8 * static_cast<std::size_t>(at) + comp]);
 }
 
 double QueryDensity::finish(double sum) const {
@@ -634,7 +702,7 @@ QueryDensity buildQueryDensity(const ContactModel& model, const FeatureCloud& ob
   std::vector<Pose> poses(static_cast<std::size_t>(o.num_kernels));
   std::vector<double> weights(poses.size(), 0.0);
   const std::size_t n = object.size();
-  std::vector<double> scratch;  // the conditional's terms, reused by every sample
+  ContactModel::Scratch scratch;  // the conditional's terms, reused by every sample
   for (std::size_t j = 0; j < poses.size(); ++j) {
     Rng rng(seed, j);
     bool done = false;

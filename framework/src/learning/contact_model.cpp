@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -42,6 +43,23 @@ void ContactModel::prepare() {
     log_w_[j] = std::log(kernels_[j].weight);
   }
   max_log_w_ = n ? *std::max_element(log_w_.begin(), log_w_.end()) : -std::numeric_limits<double>::infinity();
+  r_mean_[0] = r_mean_[1] = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    r_mean_[0] += r0_[j] / static_cast<double>(n);
+    r_mean_[1] += r1_[j] / static_cast<double>(n);
+  }
+  // Padded to whole vectors of 16 with kernels of weight 0 (log weight -inf: a term of exactly
+  // 0 that never raises the maximum), so the scratch pass has no remainder loops.
+  const std::size_t np = (n + 15) / 16 * 16;
+  r0f_.assign(np, 0.0f);
+  r1f_.assign(np, 0.0f);
+  log_wf_.assign(np, -INFINITY);
+  for (std::size_t j = 0; j < n; ++j) {
+    r0f_[j] = static_cast<float>(r0_[j] - r_mean_[0]);
+    r1f_[j] = static_cast<float>(r1_[j] - r_mean_[1]);
+    // >= -80 keeps the figure finite for any weight: a term this far down is dropped anyway.
+    log_wf_[j] = static_cast<float>(std::max(-80.0, log_w_[j] - max_log_w_));
+  }
 }
 
 ContactModel ContactModel::fromNormalised(int link, std::string link_name, std::vector<ContactKernel> kernels,
@@ -107,7 +125,7 @@ double ContactModel::logConditional(const Pose& u, const Eigen::Vector2d& r) con
 
 POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u,
                                                          double bandwidth_scale, double* log_marginal,
-                                                         std::vector<double>* scratch) const {
+                                                         Scratch* scratch) const {
   // Eq. 7: the conditional is a mixture over kernels with weights w_j N_2(r | r_j) / M(r). The
   // terms are exponentiated relative to a shift, summed (the sum is also M(r), returned for
   // Alg. 1's weight), and the cumulative search stops at the pick (half the kernels on average).
@@ -116,10 +134,13 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
   if (n == 0) return false;
   const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale);
   // The pick and the kernel's perturbation, given the shifted weights' sum and the weights. With
-  // `blocks` (the sums of consecutive runs of kSumBlock weights, which add up to `sum` in order),
-  // the running total first skips whole blocks, then scans the kernels of the block it stops in;
+  // `blocks` (the running totals of the sums of consecutive runs of kSumBlock weights, the last
+  // being `sum`), the pick first finds its block, then scans the kernels of the block it stops in;
   // where rounding leaves x just above that block's own in-order sum, its last kernel is picked.
-  auto draw = [&](double shift, double sum, auto&& weight, const double* blocks) {
+  // With `runs` (the single-precision terms themselves), whole runs of 16 within the block are
+  // skipped by their sums (a short tree of adds instead of 16 dependent ones) before the scan,
+  // which then covers one run.
+  auto draw = [&](double shift, double sum, auto&& weight, const double* blocks, const float* runs) {
     if (log_marginal) *log_marginal = shift + std::log(sum);
     const double x = rng.uniform() * sum;
     double acc = 0.0;
@@ -127,12 +148,28 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     if (blocks) {
       const std::size_t nb = (n + kSumBlock - 1) / kSumBlock;
       std::size_t b = 0;
-      while (b + 1 < nb && !(x < acc + blocks[b])) acc += blocks[b++];
+      while (b + 1 < nb && !(x < blocks[b])) ++b;  // independent compares, no chain of adds
+      acc = b > 0 ? blocks[b - 1] : 0.0;
       lo = b * kSumBlock;
       hi = std::min(n, lo + kSumBlock);
     }
-    std::size_t pick = hi - 1;
-    for (std::size_t j = lo; j < hi; ++j) {
+    std::size_t scan_end = hi;
+    if (runs) {
+      while (lo + 16 < hi) {
+        const float* t = runs + lo;
+        float h[8];
+        for (int l = 0; l < 8; ++l) h[l] = t[l] + t[l + 8];
+        const double s = static_cast<double>(((h[0] + h[4]) + (h[2] + h[6])) + ((h[1] + h[5]) + (h[3] + h[7])));
+        if (x < acc + s) break;
+        acc += s;
+        lo += 16;
+      }
+      scan_end = std::min(hi, lo + 16);
+    }
+    // Where rounding leaves x just above the in-order sum of the run (or block) it stopped in,
+    // that run's last kernel.
+    std::size_t pick = scan_end - 1;
+    for (std::size_t j = lo; j < scan_end; ++j) {
       acc += weight(j);
       if (x < acc) {
         pick = j;
@@ -144,39 +181,79 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     return true;
   };
   if (scratch) {
-    // One exp per kernel, kept: t_j <= max_j log w_j + c (the quadratic is >= 0, and rounding
-    // is monotone), so the shifted terms are <= 0 without a pass for the maximum.
+    // One exp per kernel, in single precision, kept. The exponents z_j = t_j - bound =
+    // (log w_j - max log w) - quadratic are made first, from small figures (the log weights
+    // relative to their maximum, the curvatures to their mean: single precision loses no digits
+    // to large values that cancel), then shifted by their maximum (exact in any order, so the
+    // 16-lane maximum is the same on every instruction set): the largest term is 1, and none
+    // underflows that matters, however far r is from every kernel.
     const double bound = max_log_w_ + t.c;
     const std::size_t nb = (n + kSumBlock - 1) / kSumBlock;
-    scratch->resize(n + nb);
-    double* e = scratch->data();
-    double* block = e + n;
-    // The exps vectorise (core/simd.hpp's clones). The sum is blocked: within a block of 64,
-    // eight running sums (lane j mod 8) that also vectorise, added pairwise; then the blocks in
-    // order. An in-order sum of ~900 terms is a chain of dependent adds, 4 cycles each, which
-    // was most of Alg. 1's time. The order is written out, so every clone and thread count adds
-    // the same numbers in the same order: the same values everywhere.
-    for (std::size_t j = 0; j < n; ++j) e[j] = expNonPositive(t(j) - bound);
-    double sum = 0.0;
-    for (std::size_t b = 0; b < nb; ++b) {
-      const std::size_t lo = b * kSumBlock, hi = std::min(n, lo + kSumBlock);
-      double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-      std::size_t j = lo;
-      for (; j + 8 <= hi; j += 8)
-        for (int l = 0; l < 8; ++l) lane[l] += e[j + static_cast<std::size_t>(l)];
-      for (int l = 0; j < hi; ++j, ++l) lane[l] += e[j];
-      block[b] = ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
-      sum += block[b];
+    const std::size_t np = r0f_.size();  // n padded to whole vectors
+    scratch->terms.resize(np);
+    scratch->blocks.resize(nb);
+    float* __restrict e = scratch->terms.data();
+    double* block = scratch->blocks.data();
+    const float x0 = static_cast<float>(r[0] - r_mean_[0]), x1 = static_cast<float>(r[1] - r_mean_[1]);
+    const float a0 = static_cast<float>(t.a0), a1 = static_cast<float>(t.a1);
+    // GCC's vector extension: the same elementwise operations on every instruction set (one
+    // AVX-512 register, two AVX2 ones, four SSE ones), where loops over a lane array were left
+    // scalar by the vectoriser.
+    const float* __restrict pr0 = r0f_.data();  // locals: the stores to e cannot move them
+    const float* __restrict pr1 = r1f_.data();
+    const float* __restrict plw = log_wf_.data();
+    using F16 = float __attribute__((vector_size(64)));
+    // (Loaded into a reference: a 64-byte vector returned by value would have a different
+    // calling convention in the clones without AVX-512.)
+    auto load = [](F16& v, const float* p) { std::memcpy(&v, p, sizeof v); };
+    F16 vmax = F16{} - INFINITY;  // all -inf
+    for (std::size_t j = 0; j < np; j += 16) {
+      F16 p0, p1, w;
+      load(p0, pr0 + j);
+      load(p1, pr1 + j);
+      load(w, plw + j);
+      const F16 d0 = x0 - p0, d1 = x1 - p1;
+      const F16 z = w - (a0 * d0 * d0 + a1 * d1 * d1);
+      std::memcpy(e + j, &z, sizeof z);
+      vmax = vmax > z ? vmax : z;
     }
-    // Else every term lies far below the bound: the exact maximum below.
-    if (sum > 1e-280) return draw(bound, sum, [e](std::size_t j) { return e[j]; }, block);
+    float zmax = vmax[0];
+    for (int l = 1; l < 16; ++l) zmax = std::max(zmax, vmax[l]);
+    // Not finite: r is (or the bandwidth makes the quadratic) infinite or NaN; the exact pass
+    // below decides.
+    if (std::isfinite(zmax)) {
+      // The exps vectorise (core/simd.hpp's clones: 16 lanes with AVX-512).
+      for (std::size_t j = 0; j < np; ++j) e[j] = expNonPositiveF(e[j] - zmax);
+      // Blocks of 64: sixteen running sums (lane j mod 16, four terms each: single precision keeps
+      // them to ~2e-7), added pairwise in double; then the blocks in order in double. The order is
+      // written out, so every clone and thread count adds the same numbers in the same order.
+      double sum = 0.0;
+      for (std::size_t b = 0; b < nb; ++b) {
+        const std::size_t lo = b * kSumBlock, hi = std::min(np, lo + kSumBlock);
+        F16 lane, v;
+        load(lane, e + lo);
+        for (std::size_t j = lo + 16; j < hi; j += 16) {
+          load(v, e + j);
+          lane += v;
+        }
+        double h[8], q[4];
+        for (int l = 0; l < 8; ++l) h[l] = static_cast<double>(lane[l]) + static_cast<double>(lane[l + 8]);
+        for (int l = 0; l < 4; ++l) q[l] = h[l] + h[l + 4];
+        block[b] = (q[0] + q[2]) + (q[1] + q[3]);
+        sum += block[b];
+        block[b] = sum;  // the running total: the same partial sums the pick's scan would add
+      }
+      // sum >= 1 (the largest term is e^0).
+      return draw(bound + static_cast<double>(zmax), sum, [e](std::size_t j) { return static_cast<double>(e[j]); },
+                  block, e);
+    }
   }
   double mx = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));
   if (!std::isfinite(mx)) return false;
   double sum = 0.0;
   for (std::size_t j = 0; j < n; ++j) sum += expNonPositive(t(j) - mx);
-  return draw(mx, sum, [&](std::size_t j) { return expNonPositive(t(j) - mx); }, nullptr);
+  return draw(mx, sum, [&](std::size_t j) { return expNonPositive(t(j) - mx); }, nullptr, nullptr);
 }
 
 bool ContactModel::sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale) const {

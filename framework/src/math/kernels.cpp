@@ -34,9 +34,25 @@ Quat sampleVmf(Rng& rng, const Quat& mu, double kappa) {
   // mu by left multiplication, an isometry of S^3, so the density becomes C e^{k mu.q}.
   if (kappa <= 1e-9) return rng.uniformRotation();
   constexpr double m = 3.0;  // p - 1
-  const double b = (-2.0 * kappa + std::sqrt(4.0 * kappa * kappa + m * m)) / m;
-  const double x0 = (1.0 - b) / (1.0 + b);
-  const double c = kappa * x0 + m * std::log(1.0 - x0 * x0);
+  // Wood's constants depend on kappa only; callers alternate between few concentrations (Alg. 1
+  // draws two per sample: the object model's and the contact model's), so the last two are kept
+  // per thread: a sqrt and a log a call saved, the same values.
+  struct Constants {
+    double kappa = -1.0, b = 0.0, x0 = 0.0, c = 0.0;
+  };
+  thread_local Constants cache[2];
+  thread_local int next = 0;
+  const Constants* k = cache[0].kappa == kappa ? &cache[0] : cache[1].kappa == kappa ? &cache[1] : nullptr;
+  if (!k) {
+    Constants& n = cache[next];
+    next ^= 1;
+    n.kappa = kappa;
+    n.b = (-2.0 * kappa + std::sqrt(4.0 * kappa * kappa + m * m)) / m;
+    n.x0 = (1.0 - n.b) / (1.0 + n.b);
+    n.c = kappa * n.x0 + m * std::log(1.0 - n.x0 * n.x0);
+    k = &n;
+  }
+  const double b = k->b, x0 = k->x0, c = k->c;
   double w = 1.0;
   for (int attempt = 0; attempt < 1000; ++attempt) {
     // z ~ Beta(3/2, 3/2): (1 + x) / 2 with x the first coordinate of a uniform point in the disc.
@@ -48,7 +64,11 @@ Quat sampleVmf(Rng& rng, const Quat& mu, double kappa) {
     const double z = 0.5 * (1.0 + x);
     w = (1.0 - (1.0 + b) * z) / (1.0 - (1.0 - b) * z);
     const double u = rng.uniform();
-    if (kappa * w + m * std::log(1.0 - x0 * w) - c >= std::log(std::max(u, 1e-300))) break;
+    // Accept if log(t) >= log(u), t the acceptance ratio. log u <= u - 1, so log(t) >= u - 1
+    // accepts without the second log (most draws: t is near 1 for the concentrations used); the
+    // same decisions, so the same samples.
+    const double log_t = kappa * w + m * std::log(1.0 - x0 * w) - c;
+    if (log_t >= u - 1.0 || log_t >= std::log(std::max(u, 1e-300))) break;
   }
   const Vec3 v = rng.unitVector() * std::sqrt(std::max(0.0, 1.0 - w * w));
   const Quat around_identity(w, v.x(), v.y(), v.z());

@@ -70,20 +70,31 @@ class ContactModel {
   /// With `log_marginal`, also returns log sum_j w_j N_2(r | r_j, scale sigma_r), computed in the
   /// same pass: at scale 1 this is logMarginal(r) (within 1e-15 relative), which Alg. 1 needs as
   /// the sample's weight, so the kernels are not scanned a second time.
-  /// With `scratch` (a buffer the caller keeps between calls, resized here), each exp is computed
-  /// once: the terms are taken relative to an upper bound of them instead of their maximum, kept,
-  /// summed in blocks of 64 (eight lanes each, in a written-out order: the same value on every
-  /// instruction set), and the pick finds its block from the block sums, then its kernel within
-  /// the block (the exact maximum is used only when every term is below the bound by more than
-  /// ~640, where the shifted terms would underflow).
+  /// With `scratch` (buffers the caller keeps between calls, resized here), Alg. 1's fast pass:
+  /// each term is computed once, in single precision (16 lanes instead of 8; Alg. 1's ~2e8 terms
+  /// a one-view plan are most of its query densities' time), relative to the largest, summed in
+  /// blocks of 64 (sixteen lanes each, added in double in a written-out order: the same value on
+  /// every instruction set), and the pick finds its block from the block sums, then its kernel
+  /// within the block. Single precision moves each term by ~1e-7 relative, so *log_marginal is
+  /// within 1e-6 + 3e-7 (c - log M) of logMarginal(r), c being the log of the Gaussian's peak
+  /// (~2e-6 where M(r) matters; test_fast_paths), and the pick can differ from the reference's
+  /// where the uniform falls within ~1e-6 of a cumulative weight.
+  struct Scratch {
+    std::vector<float> terms;
+    std::vector<double> blocks;
+  };
   bool sampleConditional(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0,
-                         double* log_marginal = nullptr, std::vector<double>* scratch = nullptr) const;
+                         double* log_marginal = nullptr, Scratch* scratch = nullptr) const;
   bool sampleConditionalReference(const Eigen::Vector2d& r, Rng& rng, Pose& u, double bandwidth_scale = 1.0) const;
 
  private:
   void prepare();  // builds the flat arrays of the fast paths
   // Fast-path layout: curvatures and log weights as separate arrays (vectorisable loops).
   std::vector<double> r0_, r1_, log_w_;
+  // The same in single precision for the scratch pass: curvatures relative to their mean (so
+  // the differences keep their digits) and log weights relative to their maximum.
+  std::vector<float> r0f_, r1f_, log_wf_;
+  double r_mean_[2] = {0.0, 0.0};
   double max_log_w_ = -std::numeric_limits<double>::infinity();  // bounds every term with c (Terms)
   int link_ = -1;
   std::string link_name_;

@@ -5,6 +5,7 @@
 // lets the compiler keep it in registers. Below -708 it returns 0 (no subnormals: such terms are
 // far below any cut-off).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -40,6 +41,37 @@ inline double expNonPositive(double x) {
   double two_k;
   std::memcpy(&two_k, &bits, sizeof two_k);
   return in_range ? p * two_k : 0.0;
+}
+
+}  // namespace poegrasp
+
+namespace poegrasp {
+
+/// exp(x) in single precision for x <= 0, where ~1e-7 relative is enough (Alg. 1's mixture
+/// weights, ContactModel::sampleConditional's scratch pass): the same scheme as expNonPositive
+/// (reduction by ln 2 in two parts, then a degree-6 Taylor polynomial on |r| <= ln 2 / 2, whose
+/// remainder is below 1.3e-7 relative, about two single-precision ulps) in 16 lanes instead of 8.
+/// Arguments below -80 (and NaN) are taken as -80: the result, e^-80 = 2e-35, is never subnormal
+/// (subnormal arithmetic is slow on x86) and a clamp is one operation where a select of 0 is two.
+inline float expNonPositiveF(float x) {
+  constexpr float kLog2e = 1.44269504f;
+  constexpr float kLn2Hi = 0.693145752f;  // 12 significant bits: k * kLn2Hi is exact for |k| < 2^11
+  constexpr float kLn2Lo = 1.42860677e-6f;
+  const float xc = std::max(-80.0f, x);  // (-80 < NaN) is false: NaN gives -80 too
+  const float kf = std::nearbyint(xc * kLog2e);  // in [-115, 0]
+  const float r = (xc - kf * kLn2Hi) - kf * kLn2Lo;
+  const float r2 = r * r, r4 = r2 * r2;
+  const float q0 = 1.0f + r, q1 = 0.5f + r * (1.0f / 6.0f), q2 = 1.0f / 24.0f + r * (1.0f / 120.0f);
+  const float p = (q0 + r2 * q1) + r4 * (q2 + r2 * (1.0f / 720.0f));
+  // 2^k as in expNonPositive: k + 127 in the low mantissa bits of 2^23 + 127 + k, shifted into
+  // the exponent field.
+  const float biased = kf + (8388608.0f + 127.0f);
+  std::uint32_t bits;
+  std::memcpy(&bits, &biased, sizeof bits);
+  bits <<= 23;
+  float two_k;
+  std::memcpy(&two_k, &bits, sizeof two_k);
+  return p * two_k;
 }
 
 }  // namespace poegrasp
