@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/simd.hpp"
@@ -44,6 +45,8 @@ void ContactModel::prepare() {
   }
   max_log_w_ = n ? *std::max_element(log_w_.begin(), log_w_.end()) : -std::numeric_limits<double>::infinity();
   r_mean_[0] = r_mean_[1] = 0.0;
+  // sqrt(1 / (2 sigma_r^2)) per component: the quadratic of N_2 becomes a sum of two squares.
+  for (int c = 0; c < 2; ++c) r_scale_[c] = std::sqrt(0.5) / bw_.sigma_r[c];
   for (std::size_t j = 0; j < n; ++j) {
     r_mean_[0] += r0_[j] / static_cast<double>(n);
     r_mean_[1] += r1_[j] / static_cast<double>(n);
@@ -55,8 +58,8 @@ void ContactModel::prepare() {
   r1f_.assign(np, 0.0f);
   log_wf_.assign(np, -INFINITY);
   for (std::size_t j = 0; j < n; ++j) {
-    r0f_[j] = static_cast<float>(r0_[j] - r_mean_[0]);
-    r1f_[j] = static_cast<float>(r1_[j] - r_mean_[1]);
+    r0f_[j] = static_cast<float>(r_scale_[0] * (r0_[j] - r_mean_[0]));
+    r1f_[j] = static_cast<float>(r_scale_[1] * (r1_[j] - r_mean_[1]));
     // >= -80 keeps the figure finite for any weight: a term this far down is dropped anyway.
     log_wf_[j] = static_cast<float>(std::max(-80.0, log_w_[j] - max_log_w_));
   }
@@ -194,8 +197,10 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     scratch->blocks.resize(nb);
     float* __restrict e = scratch->terms.data();
     double* block = scratch->blocks.data();
-    const float x0 = static_cast<float>(r[0] - r_mean_[0]), x1 = static_cast<float>(r[1] - r_mean_[1]);
-    const float a0 = static_cast<float>(t.a0), a1 = static_cast<float>(t.a1);
+    // In units of the bandwidth at scale 1: a0 d0^2 + a1 d1^2 = (d0'^2 + d1'^2) / scale^2.
+    const float x0 = static_cast<float>(r_scale_[0] * (r[0] - r_mean_[0])),
+                x1 = static_cast<float>(r_scale_[1] * (r[1] - r_mean_[1]));
+    const float inv_scale2 = static_cast<float>(1.0 / (bandwidth_scale * bandwidth_scale));
     // GCC's vector extension: the same elementwise operations on every instruction set (one
     // AVX-512 register, two AVX2 ones, four SSE ones), where loops over a lane array were left
     // scalar by the vectoriser.
@@ -207,16 +212,23 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     // calling convention in the clones without AVX-512.)
     auto load = [](F16& v, const float* p) { std::memcpy(&v, p, sizeof v); };
     F16 vmax = F16{} - INFINITY;  // all -inf
-    for (std::size_t j = 0; j < np; j += 16) {
-      F16 p0, p1, w;
-      load(p0, pr0 + j);
-      load(p1, pr1 + j);
-      load(w, plw + j);
-      const F16 d0 = x0 - p0, d1 = x1 - p1;
-      const F16 z = w - (a0 * d0 * d0 + a1 * d1 * d1);
-      std::memcpy(e + j, &z, sizeof z);
-      vmax = vmax > z ? vmax : z;
-    }
+    auto exponents = [&](auto scaled) {
+      for (std::size_t j = 0; j < np; j += 16) {
+        F16 p0, p1, w;
+        load(p0, pr0 + j);
+        load(p1, pr1 + j);
+        load(w, plw + j);
+        const F16 d0 = x0 - p0, d1 = x1 - p1;
+        F16 q = d0 * d0 + d1 * d1;
+        if constexpr (decltype(scaled)::value) q *= inv_scale2;
+        const F16 z = w - q;
+        std::memcpy(e + j, &z, sizeof z);
+        vmax = vmax > z ? vmax : z;
+      }
+    };
+    // Scale 1 (every draw but Alg. 1's widened retries) without the multiply.
+    if (bandwidth_scale == 1.0) exponents(std::false_type{});
+    else exponents(std::true_type{});
     float zmax = vmax[0];
     for (int l = 1; l < 16; ++l) zmax = std::max(zmax, vmax[l]);
     // Not finite: r is (or the bandwidth makes the quadratic) infinite or NaN; the exact pass

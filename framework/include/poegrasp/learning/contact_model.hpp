@@ -92,9 +92,10 @@ class ContactModel {
   // Fast-path layout: curvatures and log weights as separate arrays (vectorisable loops).
   std::vector<double> r0_, r1_, log_w_;
   // The same in single precision for the scratch pass: curvatures relative to their mean (so
-  // the differences keep their digits) and log weights relative to their maximum.
+  // the differences keep their digits), in units of sqrt(2) sigma_r, and log weights relative to
+  // their maximum.
   std::vector<float> r0f_, r1f_, log_wf_;
-  double r_mean_[2] = {0.0, 0.0};
+  double r_mean_[2] = {0.0, 0.0}, r_scale_[2] = {1.0, 1.0};
   double max_log_w_ = -std::numeric_limits<double>::infinity();  // bounds every term with c (Terms)
   int link_ = -1;
   std::string link_name_;
