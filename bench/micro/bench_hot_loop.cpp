@@ -1,6 +1,6 @@
 // Google Benchmark micro-benchmarks of the hot loop of Eq. 23 (issue 7): query density
 // evaluation (index and brute force), configuration density (ball tree and brute force), the
-// collision expert of Eq. 24-25 (grid and brute force) and the contact model marginal of Alg. 1. Synthetic inputs of the paper's sizes (K_Q = 5000 on an
+// collision expert of Eq. 24-25 (grid and brute force), the contact model marginal of Alg. 1 and its conditional draw (single, double precision and reference). Synthetic inputs of the paper's sizes (K_Q = 5000 on an
 // object-sized shell, K_C = 1000 in 20 joints).
 #include <benchmark/benchmark.h>
 
@@ -281,6 +281,34 @@ void marginal(benchmark::State& st, bool reference) {
   const Eigen::Vector2d r(15, 3);
   for (auto _ : st) benchmark::DoNotOptimize(reference ? m.logMarginalReference(r) : m.logMarginal(r));
 }
+// Alg. 1's draw u ~ M_i(u | r) with its weight M_i(r): the single-precision scratch pass (what
+// buildQueryDensity uses), the double-precision pass, and the reference; 1000 kernels (a contact
+// model of the shipped demonstrations has 890 on average), r drawn around them.
+void conditional(benchmark::State& st, int mode) {
+  Rng rng(9);
+  std::vector<ContactKernel> ks(static_cast<std::size_t>(st.range(0)));
+  for (auto& k : ks) {
+    k.u = Pose(0.01 * rng.unitVector(), rng.uniformRotation());
+    k.r = Eigen::Vector2d(rng.normal(20, 10), rng.normal(0, 10));
+    k.weight = 0.5 + rng.uniform();
+  }
+  KernelBandwidth bw;
+  bw.sigma_r = Eigen::Vector2d(5, 5);
+  const ContactModel m(0, "l", ks, bw);
+  std::vector<Eigen::Vector2d> rs;
+  for (int i = 0; i < 256; ++i) rs.emplace_back(rng.normal(20, 15), rng.normal(0, 15));
+  ContactModel::Scratch scratch;
+  Rng draw(3);
+  Pose u;
+  double log_m = 0.0;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const Eigen::Vector2d& r = rs[i++ & 255];
+    if (mode == 2) benchmark::DoNotOptimize(m.sampleConditionalReference(r, draw, u));
+    else benchmark::DoNotOptimize(m.sampleConditional(r, draw, u, 1.0, &log_m, mode == 0 ? &scratch : nullptr));
+    benchmark::DoNotOptimize(log_m);
+  }
+}
 // Forward kinematics of all links of the DLR-HIT II (Eq. 22).
 void forwardKinematics(benchmark::State& st) {
   const auto hand = loadUrdfHand(defaultHandUrdfPath());
@@ -316,3 +344,6 @@ BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);
 BENCHMARK_CAPTURE(marginal, fast, false)->Arg(1000);
 BENCHMARK_CAPTURE(marginal, reference, true)->Arg(1000);
+BENCHMARK_CAPTURE(conditional, single_precision, 0)->Arg(1000);
+BENCHMARK_CAPTURE(conditional, double_precision, 1)->Arg(1000);
+BENCHMARK_CAPTURE(conditional, reference, 2)->Arg(1000);
