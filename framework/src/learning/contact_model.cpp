@@ -248,9 +248,16 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
           load(v, e + j);
           lane += v;
         }
-        double h[8], q[4];
-        for (int l = 0; l < 8; ++l) h[l] = static_cast<double>(lane[l]) + static_cast<double>(lane[l + 8]);
-        for (int l = 0; l < 4; ++l) q[l] = h[l] + h[l + 4];
+        // h[l] = lane[l] + lane[l + 8], q[l] = h[l] + h[l + 4], in double, as vectors (element
+        // by element the scalar sums: the same values; written as scalars they were left as 16
+        // conversions and adds one at a time).
+        using F8 = float __attribute__((vector_size(32)));
+        using D8 = double __attribute__((vector_size(64)));
+        using D4 = double __attribute__((vector_size(32)));
+        const F8 l0 = __builtin_shufflevector(lane, lane, 0, 1, 2, 3, 4, 5, 6, 7);
+        const F8 l1 = __builtin_shufflevector(lane, lane, 8, 9, 10, 11, 12, 13, 14, 15);
+        const D8 h = __builtin_convertvector(l0, D8) + __builtin_convertvector(l1, D8);
+        const D4 q = __builtin_shufflevector(h, h, 0, 1, 2, 3) + __builtin_shufflevector(h, h, 4, 5, 6, 7);
         block[b] = (q[0] + q[2]) + (q[1] + q[3]);
         sum += block[b];
         block[b] = sum;  // the running total: the same partial sums the pick's scan would add
