@@ -183,6 +183,9 @@ void setupBench(CLI::App& root) {
     out["seconds_optimisation"] = median(to);
     out["seconds_total"] = median(tt);
     out["seconds_total_all_runs"] = tt;
+    // The first run is what a single `poegrasp plan` sees: its memory is new to the process
+    // (page faults) and its caches cold, so its query densities take ~1.5 times the median.
+    out["seconds_query_all_runs"] = tq;
     out["evaluations"] = evals;
     out["collision_evaluations"] = collision_evals;
     out["evaluations_per_second"] = median(eps);
@@ -207,6 +210,9 @@ void setupBench(CLI::App& root) {
                 a->threads, a->runs);
     std::printf("query densities   %8.3f s\noptimisation      %8.3f s\ntotal             %8.3f s\n", median(tq), median(to),
                 median(tt));
+    if (a->runs > 1)
+      std::printf("first run         %8.3f s query densities, %.3f s total (new memory, cold caches)\n", tq.front(),
+                  tt.front());
     std::printf("evaluations       %zu (%.0f per second); collision expert at selection steps: %zu\n", evals, median(eps),
                 collision_evals);
     std::printf("top-10 median     %.3f (Eq. 26; by the reference evaluator %.3f)\n",
