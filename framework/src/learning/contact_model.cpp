@@ -51,8 +51,10 @@ void ContactModel::prepare() {
     r_mean_[0] += r0_[j] / static_cast<double>(n);
     r_mean_[1] += r1_[j] / static_cast<double>(n);
   }
-  // Padded to whole vectors of 16 with kernels of weight 0 (log weight -inf: a term of exactly
-  // 0 that never raises the maximum), so the scratch pass has no remainder loops.
+  // Padded to whole vectors of 16 with kernels of weight 0, so the scratch pass has no remainder
+  // loops: a log weight of -inf never raises the maximum, and its term (e^-80 after
+  // expNonPositiveF's clamp, 1e-35 of the largest) is far below the sum's rounding; the pick
+  // never reaches it (it scans the n kernels only).
   const std::size_t np = (n + 15) / 16 * 16;
   r0f_.assign(np, 0.0f);
   r1f_.assign(np, 0.0f);
