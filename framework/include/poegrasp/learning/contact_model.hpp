@@ -74,8 +74,8 @@ class ContactModel {
   /// each term is computed once, in single precision (16 lanes instead of 8; Alg. 1's ~2e8 terms
   /// a one-view plan are most of its query densities' time), relative to the largest, summed in
   /// blocks of 64 (sixteen lanes each, added in double in a written-out order: the same value on
-  /// every instruction set), and the pick finds its block from the block sums, then its kernel
-  /// within the block. Single precision moves each term by ~1e-7 relative, so *log_marginal is
+  /// every instruction set), and the pick finds its block from the blocks' running totals, its
+  /// run of 16 within the block from the runs' sums, then its kernel within the run. Single precision moves each term by ~1e-7 relative, so *log_marginal is
   /// within 1e-6 + 3e-7 (c - log M) of logMarginal(r), c being the log of the Gaussian's peak
   /// (~2e-6 where M(r) matters; test_fast_paths), and the pick can differ from the reference's
   /// where the uniform falls within ~1e-6 of a cumulative weight.
