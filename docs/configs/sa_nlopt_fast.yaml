@@ -3,7 +3,8 @@
 # evaluations, first joint steps 0.02 rad) on the 130 survivors. On the one-view mug scene it
 # takes 22.5-25 % of the one-view annealing preset's optimisation time and reaches its median
 # top-10 Eq. 26 value at 8 of seeds 1-10 (short at 9 and 10); at 7 since session 13's
-# single-precision Alg. 1 (seed 1 short by 0.15; docs/performance.md, Update 13). Session 6-9's 15,000 seeds and
+# single-precision Alg. 1 (seed 1 short by 0.15), and at only 3 of seeds 11-20
+# (docs/performance.md, Update 13). Session 6-9's 15,000 seeds and
 # BOBYQA 240 took 26-31 % and reached it at 7 of them.
 poegrasp_config: 1
 components:
