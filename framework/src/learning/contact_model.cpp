@@ -5,7 +5,6 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
-#include <type_traits>
 
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/core/simd.hpp"
@@ -23,6 +22,26 @@ void ContactModelOptions::validate() const {
   if (!(sigma_r_scale > 0)) bad("sigma_r_scale", "must be > 0");
   if (!(sigma_r_min > 0)) bad("sigma_r_min", "must be > 0");
 }
+
+namespace {
+constexpr std::size_t kSumBlock = 64;  // kernels per block of sampleConditional's blocked sum
+// The term t_j = log w_j + log N_2(r | r_j, s), with the log weights precomputed (no log per
+// kernel); loops over j are branch-free and vectorise. No scratch storage: the terms are
+// recomputed in each pass (cheaper than an allocation, and no thread-local state).
+struct Terms {
+  const double *r0, *r1, *log_w;
+  double a0, a1, c, x0, x1;
+  double operator()(std::size_t j) const {
+    const double d0 = x0 - r0[j], d1 = x1 - r1[j];
+    return log_w[j] + c - (a0 * d0 * d0 + a1 * d1 * d1);
+  }
+};
+Terms makeTerms(const std::vector<double>& r0, const std::vector<double>& r1, const std::vector<double>& log_w,
+                const Eigen::Vector2d& r, const Eigen::Vector2d& s) {
+  return Terms{r0.data(), r1.data(), log_w.data(), 0.5 / (s[0] * s[0]), 0.5 / (s[1] * s[1]),
+               -std::log(s[0]) - std::log(s[1]) - std::log(2.0 * M_PI), r[0], r[1]};
+}
+}  // namespace
 
 ContactModel::ContactModel(int link, std::string link_name, std::vector<ContactKernel> kernels, KernelBandwidth bw)
     : link_(link), link_name_(std::move(link_name)), kernels_(std::move(kernels)), bw_(bw) {
@@ -47,6 +66,7 @@ void ContactModel::prepare() {
   r_mean_[0] = r_mean_[1] = 0.0;
   // sqrt(1 / (2 sigma_r^2)) per component: the quadratic of N_2 becomes a sum of two squares.
   for (int c = 0; c < 2; ++c) r_scale_[c] = std::sqrt(0.5) / bw_.sigma_r[c];
+  log_peak_ = makeTerms(r0_, r1_, log_w_, Eigen::Vector2d::Zero(), bw_.sigma_r).c;
   for (std::size_t j = 0; j < n; ++j) {
     r_mean_[0] += r0_[j] / static_cast<double>(n);
     r_mean_[1] += r1_[j] / static_cast<double>(n);
@@ -86,25 +106,7 @@ double ContactModel::logDensity(const Pose& u, const Eigen::Vector2d& r) const {
   return logSumExp(terms.data(), terms.size());
 }
 
-namespace {
-constexpr std::size_t kSumBlock = 64;  // kernels per block of sampleConditional's blocked sum
-// The term t_j = log w_j + log N_2(r | r_j, s), with the log weights precomputed (no log per
-// kernel); loops over j are branch-free and vectorise. No scratch storage: the terms are
-// recomputed in each pass (cheaper than an allocation, and no thread-local state).
-struct Terms {
-  const double *r0, *r1, *log_w;
-  double a0, a1, c, x0, x1;
-  double operator()(std::size_t j) const {
-    const double d0 = x0 - r0[j], d1 = x1 - r1[j];
-    return log_w[j] + c - (a0 * d0 * d0 + a1 * d1 * d1);
-  }
-};
-Terms makeTerms(const std::vector<double>& r0, const std::vector<double>& r1, const std::vector<double>& log_w,
-                const Eigen::Vector2d& r, const Eigen::Vector2d& s) {
-  return Terms{r0.data(), r1.data(), log_w.data(), 0.5 / (s[0] * s[0]), 0.5 / (s[1] * s[1]),
-               -std::log(s[0]) - std::log(s[1]) - std::log(2.0 * M_PI), r[0], r[1]};
-}
-}  // namespace
+
 
 double ContactModel::logMarginal(const Eigen::Vector2d& r) const {
   const std::size_t n = kernels_.size();
@@ -137,7 +139,6 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
   // The inline exp (arguments <= 0) replaces a libm call per kernel; this is most of Alg. 1's time.
   const std::size_t n = kernels_.size();
   if (n == 0) return false;
-  const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale);
   // The pick and the kernel's perturbation, given the shifted weights' sum and the weights. With
   // `blocks` (the running totals of the sums of consecutive runs of kSumBlock weights, the last
   // being `sum`), the pick first finds its block, then scans the kernels of the block it stops in;
@@ -192,7 +193,10 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     // to large values that cancel), then shifted by their maximum (exact in any order, so the
     // 16-lane maximum is the same on every instruction set): the largest term is 1, and none
     // underflows that matters, however far r is from every kernel.
-    const double bound = max_log_w_ + t.c;
+    // The log of the Gaussian's peak: kept from prepare() at scale 1 (three logs a draw saved).
+    const double log_peak =
+        bandwidth_scale == 1.0 ? log_peak_ : makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale).c;
+    const double bound = max_log_w_ + log_peak;
     const std::size_t nb = (n + kSumBlock - 1) / kSumBlock;
     const std::size_t np = r0f_.size();  // n padded to whole vectors
     scratch->terms.resize(np);
@@ -214,23 +218,16 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     // calling convention in the clones without AVX-512.)
     auto load = [](F16& v, const float* p) { std::memcpy(&v, p, sizeof v); };
     F16 vmax = F16{} - INFINITY;  // all -inf
-    auto exponents = [&](auto scaled) {
-      for (std::size_t j = 0; j < np; j += 16) {
-        F16 p0, p1, w;
-        load(p0, pr0 + j);
-        load(p1, pr1 + j);
-        load(w, plw + j);
-        const F16 d0 = x0 - p0, d1 = x1 - p1;
-        F16 q = d0 * d0 + d1 * d1;
-        if constexpr (decltype(scaled)::value) q *= inv_scale2;
-        const F16 z = w - q;
-        std::memcpy(e + j, &z, sizeof z);
-        vmax = vmax > z ? vmax : z;
-      }
-    };
-    // Scale 1 (every draw but Alg. 1's widened retries) without the multiply.
-    if (bandwidth_scale == 1.0) exponents(std::false_type{});
-    else exponents(std::true_type{});
+    for (std::size_t j = 0; j < np; j += 16) {
+      F16 p0, p1, w;
+      load(p0, pr0 + j);
+      load(p1, pr1 + j);
+      load(w, plw + j);
+      const F16 d0 = x0 - p0, d1 = x1 - p1;
+      const F16 z = w - (d0 * d0 + d1 * d1) * inv_scale2;  // times 1 at scale 1: exact
+      std::memcpy(e + j, &z, sizeof z);
+      vmax = vmax > z ? vmax : z;
+    }
     float zmax = vmax[0];
     for (int l = 1; l < 16; ++l) zmax = std::max(zmax, vmax[l]);
     // Not finite: r is (or the bandwidth makes the quadratic) infinite or NaN; the exact pass
@@ -269,6 +266,7 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
                   block, e);
     }
   }
+  const Terms t = makeTerms(r0_, r1_, log_w_, r, bw_.sigma_r * bandwidth_scale);
   double mx = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < n; ++j) mx = std::max(mx, t(j));
   if (!std::isfinite(mx)) return false;

@@ -96,6 +96,7 @@ class ContactModel {
   // their maximum.
   std::vector<float> r0f_, r1f_, log_wf_;
   double r_mean_[2] = {0.0, 0.0}, r_scale_[2] = {1.0, 1.0};
+  double log_peak_ = 0.0;  // log of N_2's peak at sigma_r: -log sigma_0 - log sigma_1 - log 2 pi
   double max_log_w_ = -std::numeric_limits<double>::infinity();  // bounds every term with c (Terms)
   int link_ = -1;
   std::string link_name_;
