@@ -13,6 +13,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # No -march=native anywhere: host and plugins must agree on Eigen's alignment (docs/design.md).
+# -fno-trapping-math for the core and the plugins: the hot loops' selects (a clamp, a term
+# kept or not) may then be computed on both sides, so GCC vectorises them in the AVX2 and SSE2
+# clones too (core/simd.hpp); with trapping math it did so only with AVX-512's masks. It changes
+# no value (IEEE rounding, no reassociation, no contraction); poegrasp never reads or traps on
+# the floating-point exception flags.
+set(POEGRASP_VECTOR_FLAGS -fno-trapping-math)
 
 option(POEGRASP_BUILD_TESTS "Build the test suite" ON)
 option(POEGRASP_BUILD_BENCHMARKS "Build the benchmarks" ON)

@@ -9,7 +9,7 @@ function(poegrasp_add_plugin name)
   add_library(${name} MODULE ${P_SOURCES})
   # Boost::headers for boost/dll/alias.hpp (the export macro); header-only, nothing to link.
   target_link_libraries(${name} PRIVATE poegrasp::core Boost::headers ${P_LIBS})
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  target_compile_options(${name} PRIVATE -Wall -Wextra ${POEGRASP_VECTOR_FLAGS})
   if(P_TEST)
     set(_dir ${POEGRASP_TEST_PLUGIN_DIR})
   else()

@@ -565,7 +565,48 @@ __attribute__((target("avx512f"))) void rowDistances512(const double* rows, cons
   rowDistances(rows, js, i, m, r, ax2, d2);
 }
 #pragma GCC diagnostic pop
+// The same with AVX2, four kernels at a time: each row in two 32-byte loads (figures 0-3 and
+// 4-7), two 4 x 4 transposes, then the same operations in the same order. Without it the AVX2
+// clone gathered with scalar loads, 4.3 ns a kernel: most of an annealing step on a CPU
+// without AVX-512 (docs/performance.md, Update 14).
+// a, b, c, d: figures 0-3 (or 4-7) of four kernels -> f[k]: figure k of the four.
+__attribute__((target("avx2"), always_inline)) inline void transpose4(__m256d a, __m256d b, __m256d c, __m256d d,
+                                                                     __m256d* f) {
+  const __m256d t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+  const __m256d t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+  f[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  f[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  f[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  f[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+__attribute__((target("avx2"))) void rowDistances256(const double* rows, const std::uint32_t* js, std::uint32_t m,
+                                                     const double* r, double ax2, double* d2) {
+  __m256d rv[7];
+  for (int d = 0; d < 7; ++d) rv[d] = _mm256_set1_pd(r[d]);
+  const __m256d vax2 = _mm256_set1_pd(ax2);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  std::uint32_t i = 0;
+  for (; i + 4 <= m; i += 4) {
+    const double* x0 = rows + 8 * static_cast<std::size_t>(js[i]);
+    const double* x1 = rows + 8 * static_cast<std::size_t>(js[i + 1]);
+    const double* x2 = rows + 8 * static_cast<std::size_t>(js[i + 2]);
+    const double* x3 = rows + 8 * static_cast<std::size_t>(js[i + 3]);
+    __m256d f[8];
+    transpose4(_mm256_loadu_pd(x0), _mm256_loadu_pd(x1), _mm256_loadu_pd(x2), _mm256_loadu_pd(x3), f);
+    transpose4(_mm256_loadu_pd(x0 + 4), _mm256_loadu_pd(x1 + 4), _mm256_loadu_pd(x2 + 4), _mm256_loadu_pd(x3 + 4), f + 4);
+    const __m256d dp = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[0], rv[0]), _mm256_mul_pd(f[1], rv[1])), _mm256_mul_pd(f[2], rv[2]));
+    const __m256d dq = _mm256_add_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[3], rv[3]), _mm256_mul_pd(f[4], rv[4])), _mm256_mul_pd(f[5], rv[5])),
+        _mm256_mul_pd(f[6], rv[6]));
+    _mm256_storeu_pd(d2 + i, _mm256_sub_pd(_mm256_sub_pd(_mm256_add_pd(f[7], vax2), dp), _mm256_andnot_pd(sign, dq)));
+  }
+  rowDistances(rows, js, i, m, r, ax2, d2);
+}
 #else
+inline void rowDistances256(const double* rows, const std::uint32_t* js, std::uint32_t m, const double* r, double ax2,
+                            double* d2) {
+  rowDistances(rows, js, 0, m, r, ax2, d2);
+}
 inline void rowDistances512(const double* rows, const std::uint32_t* js, std::uint32_t m, const double* r, double ax2,
                             double* d2) {
   rowDistances(rows, js, 0, m, r, ax2, d2);
@@ -587,14 +628,15 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensityIn(const Neighbourhood& hood,
   const double* __restrict lw = lw_.data();
   double d2[kLeafSize], w[kLeafSize];
 #ifdef POEGRASP_X86_DISPATCH
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
 #else
-  constexpr bool avx512 = false;
+  constexpr bool avx512 = false, avx2 = false;
 #endif
   for (std::size_t at = 0; at < total; at += kLeafSize) {
     const std::uint32_t m = static_cast<std::uint32_t>(std::min<std::size_t>(kLeafSize, total - at));
     const std::uint32_t* __restrict js = list + at;
     if (avx512) rowDistances512(rows_.data(), js, m, r, ax2, d2);
+    else if (avx2) rowDistances256(rows_.data(), js, m, r, ax2, d2);
     else rowDistances(rows_.data(), js, 0, m, r, ax2, d2);
     for (std::uint32_t i = 0; i < m; ++i) w[i] = lw[js[i]];
     acc.add(w, d2, m, cutoff_);

@@ -20,7 +20,13 @@ inline double expNonPositive(double x) {
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
   const bool in_range = x > -708.0;  // false for NaN too
   const double xc = in_range ? x : 0.0;
-  const double kd = std::nearbyint(xc * kLog2e);  // in [-1021, 0]
+  // k = the nearest integer to x log2 e, in [-1021, 0], rounded by adding and subtracting
+  // 1.5 * 2^52 (round to nearest even, as std::nearbyint in the default rounding mode; only the
+  // sign of a zero differs, which changes nothing below). std::nearbyint itself is inlined as a
+  // vector instruction only for AVX-512 (vrndscale): GCC 12 leaves a call in the AVX2 and SSE2
+  // clones, and the call kept every loop of exps there scalar.
+  constexpr double kRound = 6755399441055744.0;
+  const double kd = (xc * kLog2e + kRound) - kRound;
   const double r = (xc - kd * kLn2Hi) - kd * kLn2Lo;
   // The degree-13 Taylor polynomial (1/n! coefficients) by Estrin's scheme: pairs, then powers
   // r^2, r^4, r^8, so the longest chain of dependent operations is 8 instead of Horner's 26.
@@ -57,8 +63,11 @@ inline float expNonPositiveF(float x) {
   constexpr float kLog2e = 1.44269504f;
   constexpr float kLn2Hi = 0.693145752f;  // 12 significant bits: k * kLn2Hi is exact for |k| < 2^11
   constexpr float kLn2Lo = 1.42860677e-6f;
-  const float xc = std::max(-80.0f, x);  // (-80 < NaN) is false: NaN gives -80 too
-  const float kf = std::nearbyint(xc * kLog2e);  // in [-115, 0]
+  // (-80 < NaN) is false: NaN gives -80 too. A select of values: std::max's select of
+  // references is left as a branch in the AVX2 and SSE2 clones, which kept the loop scalar.
+  const float xc = -80.0f < x ? x : -80.0f;
+  constexpr float kRound = 12582912.0f;                // 1.5 * 2^23: as in expNonPositive
+  const float kf = (xc * kLog2e + kRound) - kRound;  // in [-115, 0]
   const float r = (xc - kf * kLn2Hi) - kf * kLn2Lo;
   const float r2 = r * r, r4 = r2 * r2;
   const float q0 = 1.0f + r, q1 = 0.5f + r * (1.0f / 6.0f), q2 = 1.0f / 24.0f + r * (1.0f / 120.0f);
