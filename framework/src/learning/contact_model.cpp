@@ -207,56 +207,56 @@ POEGRASP_HOT_CLONES bool ContactModel::sampleConditional(const Eigen::Vector2d& 
     const float x0 = static_cast<float>(r_scale_[0] * (r[0] - r_mean_[0])),
                 x1 = static_cast<float>(r_scale_[1] * (r[1] - r_mean_[1]));
     const float inv_scale2 = static_cast<float>(1.0 / (bandwidth_scale * bandwidth_scale));
-    // GCC's vector extension: the same elementwise operations on every instruction set (one
-    // AVX-512 register, two AVX2 ones, four SSE ones), where loops over a lane array were left
-    // scalar by the vectoriser.
+    // GCC's vector extension, in 8 lanes (one AVX2 register, two SSE ones, half an AVX-512 one):
+    // the same elementwise operations on every instruction set. 16-lane vectors were lowered
+    // through the stack without AVX-512 (2.7 us a draw on AVX2 against 0.57 us with AVX-512).
     const float* __restrict pr0 = r0f_.data();  // locals: the stores to e cannot move them
     const float* __restrict pr1 = r1f_.data();
     const float* __restrict plw = log_wf_.data();
-    using F16 = float __attribute__((vector_size(64)));
-    // (Loaded into a reference: a 64-byte vector returned by value would have a different
-    // calling convention in the clones without AVX-512.)
-    auto load = [](F16& v, const float* p) { std::memcpy(&v, p, sizeof v); };
-    F16 vmax = F16{} - INFINITY;  // all -inf
-    for (std::size_t j = 0; j < np; j += 16) {
-      F16 p0, p1, w;
+    using F8 = float __attribute__((vector_size(32)));
+    using F4 = float __attribute__((vector_size(16)));
+    using D4 = double __attribute__((vector_size(32)));
+    auto load = [](F8& v, const float* p) { std::memcpy(&v, p, sizeof v); };
+    F8 vmax = F8{} - INFINITY;  // all -inf
+    for (std::size_t j = 0; j < np; j += 8) {
+      F8 p0, p1, w;
       load(p0, pr0 + j);
       load(p1, pr1 + j);
       load(w, plw + j);
-      const F16 d0 = x0 - p0, d1 = x1 - p1;
-      const F16 z = w - (d0 * d0 + d1 * d1) * inv_scale2;  // times 1 at scale 1: exact
+      const F8 d0 = x0 - p0, d1 = x1 - p1;
+      const F8 z = w - (d0 * d0 + d1 * d1) * inv_scale2;  // times 1 at scale 1: exact
       std::memcpy(e + j, &z, sizeof z);
       vmax = vmax > z ? vmax : z;
     }
-    float zmax = vmax[0];
-    for (int l = 1; l < 16; ++l) zmax = std::max(zmax, vmax[l]);
+    float zmax = vmax[0];  // the maximum is exact in any order
+    for (int l = 1; l < 8; ++l) zmax = std::max(zmax, vmax[l]);
     // Not finite: r is (or the bandwidth makes the quadratic) infinite or NaN; the exact pass
     // below decides.
     if (std::isfinite(zmax)) {
-      // The exps vectorise (core/simd.hpp's clones: 16 lanes with AVX-512).
+      // The exps vectorise (core/simd.hpp's clones).
       for (std::size_t j = 0; j < np; ++j) e[j] = expNonPositiveF(e[j] - zmax);
       // Blocks of 64: sixteen running sums (lane j mod 16, four terms each: single precision keeps
-      // them to ~2e-7), added pairwise in double; then the blocks in order in double. The order is
-      // written out, so every clone and thread count adds the same numbers in the same order.
+      // them to ~2e-7; lanes 0-7 in lo, 8-15 in hi), added pairwise in double; then the blocks in
+      // order in double. The order is written out, so every clone and thread count adds the same
+      // numbers in the same order.
       double sum = 0.0;
       for (std::size_t b = 0; b < nb; ++b) {
         const std::size_t lo = b * kSumBlock, hi = std::min(np, lo + kSumBlock);
-        F16 lane, v;
-        load(lane, e + lo);
+        F8 l0, l1, v;
+        load(l0, e + lo);
+        load(l1, e + lo + 8);
         for (std::size_t j = lo + 16; j < hi; j += 16) {
           load(v, e + j);
-          lane += v;
+          l0 += v;
+          load(v, e + j + 8);
+          l1 += v;
         }
-        // h[l] = lane[l] + lane[l + 8], q[l] = h[l] + h[l + 4], in double, as vectors (element
-        // by element the scalar sums: the same values; written as scalars they were left as 16
-        // conversions and adds one at a time).
-        using F8 = float __attribute__((vector_size(32)));
-        using D8 = double __attribute__((vector_size(64)));
-        using D4 = double __attribute__((vector_size(32)));
-        const F8 l0 = __builtin_shufflevector(lane, lane, 0, 1, 2, 3, 4, 5, 6, 7);
-        const F8 l1 = __builtin_shufflevector(lane, lane, 8, 9, 10, 11, 12, 13, 14, 15);
-        const D8 h = __builtin_convertvector(l0, D8) + __builtin_convertvector(l1, D8);
-        const D4 q = __builtin_shufflevector(h, h, 0, 1, 2, 3) + __builtin_shufflevector(h, h, 4, 5, 6, 7);
+        // h[l] = lane[l] + lane[l + 8] (l < 8), q[l] = h[l] + h[l + 4], in double, as vectors.
+        const F4 a0 = __builtin_shufflevector(l0, l0, 0, 1, 2, 3), a1 = __builtin_shufflevector(l0, l0, 4, 5, 6, 7);
+        const F4 b0 = __builtin_shufflevector(l1, l1, 0, 1, 2, 3), b1 = __builtin_shufflevector(l1, l1, 4, 5, 6, 7);
+        const D4 h0 = __builtin_convertvector(a0, D4) + __builtin_convertvector(b0, D4);
+        const D4 h1 = __builtin_convertvector(a1, D4) + __builtin_convertvector(b1, D4);
+        const D4 q = h0 + h1;
         block[b] = (q[0] + q[2]) + (q[1] + q[3]);
         sum += block[b];
         block[b] = sum;  // the running total: the same partial sums the pick's scan would add
