@@ -212,3 +212,22 @@ TEST(Cli, LearnRejectsBadContactModelNumbers) {
   EXPECT_TRUE(isInputError(runCli({"learn", "--shipped", "--contact-cutoff", "0.5", "--out", d + "/m.json"}), {"cutoff"}));
   EXPECT_FALSE(fs::exists(d + "/m.json"));
 }
+
+// `object info --json`: the object as `scan` and `teach` place it (lowest point on the table,
+// yaw 0), which scripts read to aim pre-grasps. The procedural mug is 8 cm + handle wide.
+TEST(Cli, ObjectInfoJsonGivesThePlacedBox) {
+  const std::string d = freshDir("object_info");
+  ASSERT_EQ(runCli({"object", "make", "mug", "--out", d + "/mug"}).exit_code, 0);
+  const RunResult r = runCli({"object", "info", d + "/mug", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  const auto lo = j.at("placed_bounds").at("min"), hi = j.at("placed_bounds").at("max");
+  EXPECT_NEAR(lo[2].get<double>(), 0.0, 1e-9);  // on the table
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(hi[k].get<double>() - lo[k].get<double>(), j.at("extent_m")[k].get<double>(), 1e-9);
+    EXPECT_GT(j.at("extent_m")[k].get<double>(), 0.05);
+    EXPECT_LT(j.at("extent_m")[k].get<double>(), 0.2);
+  }
+  EXPECT_GT(j.at("pieces").get<int>(), 1);  // the mug's convex decomposition
+  EXPECT_TRUE(isInputError(runCli({"object", "info", d + "/none", "--json"}), {d + "/none"}));
+}
