@@ -16,10 +16,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// This process's scratch directory, removed when the test binary exits.
+struct ScratchDir {
+  fs::path dir = fs::temp_directory_path() / ("poegrasp_test_files_" + std::to_string(::getpid()));
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
 std::string tempPath(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("poegrasp_test_files_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  static ScratchDir scratch;
+  fs::create_directories(scratch.dir);
+  return (scratch.dir / name).string();
 }
 
 std::string errorOf(const std::function<void()>& f) {

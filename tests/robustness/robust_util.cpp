@@ -9,11 +9,13 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 extern char** environ;
 
@@ -116,10 +118,28 @@ void writeText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
+namespace {
+// The scratch directories of this test process, removed when it exits so that repeated runs do
+// not pile up in /tmp; POEGRASP_KEEP_TEST_DIRS=1 keeps them for a look after a failure.
+struct ScratchDirs {
+  std::vector<fs::path> dirs;
+  ~ScratchDirs() {
+    if (const char* keep = std::getenv("POEGRASP_KEEP_TEST_DIRS"); keep && *keep && std::string(keep) != "0") return;
+    std::error_code ec;
+    for (const auto& d : dirs) fs::remove_all(d, ec);
+  }
+};
+ScratchDirs& scratchDirs() {
+  static ScratchDirs s;
+  return s;
+}
+}  // namespace
+
 std::string freshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("poegrasp_robust_" + std::to_string(getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
+  scratchDirs().dirs.push_back(d);
   return d.string();
 }
 

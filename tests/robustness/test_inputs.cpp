@@ -54,7 +54,10 @@ void expectFinite(const FeatureCloud& f) {
   }
 }
 
-std::string tmpFile(const std::string& name) { return (fs::temp_directory_path() / ("poegrasp_rb_" + name)).string(); }
+std::string tmpFile(const std::string& name) {
+  static const std::string dir = robust::freshDir("inputs");  // removed when the test exits
+  return (fs::path(dir) / name).string();
+}
 
 }  // namespace
 
