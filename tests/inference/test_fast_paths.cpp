@@ -159,6 +159,39 @@ TEST(QueryDensityFast, NeighbourhoodEqualsTheSearchBitForBit) {
   EXPECT_THROW(d.neighbourhood(Pose(), 0.01, 4.0, hood), InputError);
 }
 
+// Lists at the cut-off's edge where the expanded distance c + a|x|^2 - P.x - |Q.q| cancels the
+// most: kernels far from the densities' centre (c = a |p|^2 ~ 1e4 with sigma 2 mm at 0.3 m) and
+// poses that put a heavy kernel just inside the cut-off, 1e-4 to 1e-8 below it. The list's value
+// must be the tree's bit for bit and the reference's to 1e-12 (dropping the heavy kernel moves it
+// by more than 1e-6). A single-precision prefilter of the rows without a rounding margin (tried
+// in session 15, docs/performance.md Update 15) failed this test.
+TEST(QueryDensityFast, NeighbourhoodKeepsKernelsAtTheCutOffFarFromTheCentre) {
+  Rng rng(41);
+  const double sigma = 0.002, kappa = 200.0, cutoff = 12.0, a = 1.0 / (2.0 * sigma * sigma);
+  std::vector<Pose> poses;
+  std::vector<double> w;
+  for (int i = 0; i < 400; ++i) {
+    const double side = i % 2 ? 0.3 : -0.3;
+    poses.emplace_back(Vec3(side, 0.0, 0.0) + 0.02 * rng.unitVector(), rng.uniformRotation());
+    w.push_back(i < 2 ? 1000.0 : 1.0);  // kernels 0 and 1 are heavy
+  }
+  const QueryDensity d(0, poses, w, sigma, kappa, cutoff);
+  QueryDensity::Neighbourhood hood;
+  int counted = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Pose& k = poses[static_cast<std::size_t>(i % 2)];
+    const double below = std::pow(10.0, -4.0 - 4.0 * rng.uniform());  // 1e-4 .. 1e-8
+    // Position only (the same orientation): a |dx|^2 = cutoff - below.
+    const Pose s(k.p + std::sqrt((cutoff - below) / a) * rng.unitVector(), k.q);
+    d.neighbourhood(s, 0.002, 0.05, hood);
+    const double in = d.logDensityIn(hood, s);
+    ASSERT_EQ(in, d.logDensity(s)) << i;
+    expectClose(in, d.logDensityReference(s), 1e-12);
+    counted += in > d.floorLog() + 1.0;  // the heavy kernel's term is ~1000x the floor's
+  }
+  EXPECT_EQ(counted, 400);
+}
+
 // The neighbour cap (the paper's k nearest): the tree's k-nearest search equals the brute-force
 // selection of the k smallest distances, whether or not the cap binds, and a cap above the count
 // within the cut-off changes nothing.
