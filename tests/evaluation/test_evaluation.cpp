@@ -138,6 +138,10 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
     r.seconds_total = i;
     rs.push_back(r);
   }
+  // Three of the five failures never lifted: no contact, fingers only, fingers and thumb.
+  rs[0].first_outcome = rs[4].first_outcome = rs[8].first_outcome = "never_lifted";
+  rs[4].grasp_contacts = {"index_distal", "palm"};
+  rs[8].grasp_contacts = {"index_distal", "thumb_distal"};
   rs[3].first_reason = "a reason | with a bar";
   const TrialRecord back = recordFromJson(recordToJson(rs[3]), "test");
   EXPECT_EQ(back.first_reason, rs[3].first_reason);
@@ -157,7 +161,11 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   EXPECT_EQ(s.disturbance_success, 10);
   EXPECT_EQ(s.errors, 1);
   EXPECT_EQ(s.outcomes.at("ok"), 15);
-  EXPECT_EQ(s.outcomes.at("dropped"), 5);
+  EXPECT_EQ(s.outcomes.at("dropped"), 2);
+  EXPECT_EQ(s.outcomes.at("never_lifted"), 3);
+  EXPECT_EQ(s.never_lifted_no_contact, 1);
+  EXPECT_EQ(s.never_lifted_no_thumb, 1);
+  EXPECT_EQ(s.never_lifted_with_thumb, 1);
   EXPECT_EQ(s.outcomes.at("error (load)"), 1);
   EXPECT_EQ(s.first_types.at("pinch"), 15);
   EXPECT_EQ(s.first_type_successes.at("handle"), 4);  // i = 15..19 except 16

@@ -272,6 +272,13 @@ ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::stri
       ++s.outcomes["no_grasp"];
     } else {
       ++s.outcomes[r.first_outcome.empty() ? "unknown" : r.first_outcome];
+      if (r.first_outcome == "never_lifted") {
+        const bool thumb = std::any_of(r.grasp_contacts.begin(), r.grasp_contacts.end(),
+                                       [](const std::string& l) { return l.rfind("thumb", 0) == 0; });
+        if (r.grasp_contacts.empty()) ++s.never_lifted_no_contact;
+        else if (thumb) ++s.never_lifted_with_thumb;
+        else ++s.never_lifted_no_thumb;
+      }
     }
     if (r.grasps > 0 || r.error_stage.empty() || r.error_stage == "execute") {
       if (r.seconds_total > 0) {

@@ -129,6 +129,19 @@ std::string reportMarkdown(const ReportInput& in, const std::vector<TrialRecord>
     for (const auto& s : sums) c.push_back(std::to_string(s.outcomes.count(t) ? s.outcomes.at(t) : 0));
     md << row(t, c);
   }
+  if (outcomes.count("never_lifted")) {
+    md << "\nNever lifted, by the hand's contacts on the object after the squeeze:\n\n"
+       << header("Contacts after the squeeze", in.configurations);
+    const std::pair<const char*, int ConfigSummary::*> kinds[] = {
+        {"none (missed, or pushed out of reach)", &ConfigSummary::never_lifted_no_contact},
+        {"some, the thumb not among them", &ConfigSummary::never_lifted_no_thumb},
+        {"some, with the thumb (the grip did not hold)", &ConfigSummary::never_lifted_with_thumb}};
+    for (const auto& [label, field] : kinds) {
+      c.clear();
+      for (const auto& s : sums) c.push_back(std::to_string(s.*field));
+      md << row(label, c);
+    }
+  }
 
   md << "\n## Configurations\n\n";
   for (const auto& rc : in.configurations) {
@@ -240,6 +253,9 @@ std::string reportJson(const ReportInput& in, const std::vector<TrialRecord>& re
     x["first_choice_types"] = s.first_types;
     x["first_choice_type_successes"] = s.first_type_successes;
     x["outcomes"] = s.outcomes;
+    x["never_lifted_contacts"] = {{"none", s.never_lifted_no_contact},
+                                  {"without_thumb", s.never_lifted_no_thumb},
+                                  {"with_thumb", s.never_lifted_with_thumb}};
     x["seconds_query"] = ts(s.query);
     x["seconds_optimisation"] = ts(s.optimisation);
     x["seconds_total"] = ts(s.total);

@@ -135,6 +135,10 @@ struct ConfigSummary {
   std::map<std::string, int> first_types;                  ///< Table 3 analogue
   std::map<std::string, int> first_type_successes;
   std::map<std::string, int> outcomes;                     ///< "ok", "dropped", ..., "error", "no_grasp"
+  /// First choices never lifted, by the hand's contacts on the object after the squeeze:
+  /// none (the hand missed it or the squeeze pushed it out of reach), links without the thumb
+  /// (nothing opposed the fingers), links with the thumb (a grip that did not hold).
+  int never_lifted_no_contact = 0, never_lifted_no_thumb = 0, never_lifted_with_thumb = 0;
   TimeStats query, optimisation, total;                    ///< s, over planned trials
 };
 ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::string& configuration);
