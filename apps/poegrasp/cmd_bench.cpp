@@ -36,7 +36,7 @@ double peakMiB() {
 }
 struct BenchArgs {
   std::string preset = "one-view", object, model;
-  bool json = false, sweep = false;
+  bool json = false, sweep = false, scaling = false;
   int threads = 2, runs = 1, reference_sample = 1000;
   std::uint64_t seed = 1;
   std::vector<std::string> overrides;
@@ -96,6 +96,10 @@ void setupBench(CLI::App& root) {
   c->add_option("--seed", a->seed, "Random seed");
   c->add_flag("--json", a->json, "Print one JSON object instead of text");
   c->add_flag("--sweep", a->sweep, "Time per evaluation over candidates x K_Q (no planning run)");
+  c->add_flag("--scaling", a->scaling,
+              "1 thread against --threads: --runs plans of each, alternated; the ratio of the median totals and "
+              "whether the grasps are identical")
+      ->excludes("--sweep");
   c->callback([a] {
     const PluginHost host = makePluginHost();
     PlanRequest r;
@@ -151,6 +155,47 @@ void setupBench(CLI::App& root) {
       }
       out["sweep"] = rows;
       if (a->json) std::printf("%s\n", out.dump(2).c_str());
+      return;
+    }
+    if (a->scaling) {
+      // Issue 7's thread target: the same plan on 1 thread and on --threads, alternated so that
+      // a machine's drift affects both alike; the grasps must be the same bit for bit.
+      PlanRequest r1 = r;
+      r1.threads = 1;
+      const PlanSetup one = setupPlanner(r1, host);
+      auto same = [](const PlanResult& x, const PlanResult& y) {
+        if (x.grasps.size() != y.grasps.size()) return false;
+        for (std::size_t i = 0; i < x.grasps.size(); ++i) {
+          const Grasp &g = x.grasps[i].grasp, &h = y.grasps[i].grasp;
+          if (g.id != h.id || g.type != h.type || g.wrist.p != h.wrist.p || g.wrist.q.coeffs() != h.wrist.q.coeffs() ||
+              g.joints != h.joints || g.log_normalised != h.log_normalised)
+            return false;
+        }
+        return true;
+      };
+      std::vector<double> t1, tn, pairs;
+      bool identical = true;
+      for (int run = 0; run < a->runs; ++run) {
+        const PlanResult x = one.planner->plan(model, features, a->seed);
+        const PlanResult y = planner.plan(model, features, a->seed);
+        identical = identical && same(x, y);
+        t1.push_back(x.seconds_query + x.seconds_optimisation);
+        tn.push_back(y.seconds_query + y.seconds_optimisation);
+        pairs.push_back(t1.back() / std::max(1e-12, tn.back()));
+        if (!a->json)
+          std::printf("run %d: 1 thread %.3f s, %d threads %.3f s (x%.2f)\n", run + 1, t1.back(), a->threads, tn.back(),
+                      pairs.back());
+      }
+      const double ratio = median(t1) / std::max(1e-12, median(tn));
+      out["scaling"] = {{"runs", a->runs},           {"seconds_total_1_thread", t1}, {"seconds_total_n_threads", tn},
+                        {"median_1_thread", median(t1)}, {"median_n_threads", median(tn)}, {"ratio_of_medians", ratio},
+                        {"ratio_per_pair", pairs},   {"identical_grasps", identical}};
+      if (a->json) {
+        std::printf("%s\n", out.dump(2).c_str());
+      } else {
+        std::printf("preset %s: median total 1 thread %.3f s, %d threads %.3f s: x%.2f (median pair x%.2f); grasps identical: %s\n",
+                    a->preset.c_str(), median(t1), a->threads, median(tn), ratio, median(pairs), identical ? "yes" : "NO");
+      }
       return;
     }
     std::vector<double> tq, to, tt, eps;

@@ -231,3 +231,21 @@ TEST(Cli, ObjectInfoJsonGivesThePlacedBox) {
   EXPECT_GT(j.at("pieces").get<int>(), 1);  // the mug's convex decomposition
   EXPECT_TRUE(isInputError(runCli({"object", "info", d + "/none", "--json"}), {d + "/none"}));
 }
+
+// `bench --scaling`: the same plan on 1 thread and on --threads, alternated; the grasps must be
+// identical (the timings are only reported: no test asserts a time).
+TEST(Cli, BenchScalingComparesThreadsOnTheSamePlan) {
+  const std::string d = freshDir("bench_scaling");
+  ASSERT_EQ(runCli({"object", "make", "mug", "--out", d + "/mug"}).exit_code, 0);
+  const RunResult r = runCli({"-q", "bench", "--preset", "one-view", "--model", fixture().model, "--object", d + "/mug",
+                              "--scaling", "--runs", "2", "--threads", "2", "--json", "--set",
+                              "planner.params.initial_candidates=300", "--set", "planner.params.query_kernels=300",
+                              "--set", "annealing.params.steps=10", "--set", "annealing.params.selection_steps=[1, 5]"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output).at("scaling");
+  EXPECT_TRUE(j.at("identical_grasps").get<bool>());
+  EXPECT_EQ(j.at("seconds_total_1_thread").size(), 2u);
+  EXPECT_EQ(j.at("ratio_per_pair").size(), 2u);
+  EXPECT_GT(j.at("ratio_of_medians").get<double>(), 0.0);
+  EXPECT_EQ(runCli({"bench", "--scaling", "--sweep"}).exit_code, 2);
+}
