@@ -567,6 +567,7 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
   }
 
   // --- 3. squeeze: targets past the grasp, clamped; the torque limits bound the force
+  r.approach_contacts = linkNames(s.touchingLinks());
   phase("approached");
   const Eigen::VectorXd q_target = hand_->clampAndCouple(q_grasp + o_.squeeze_factor * (q_grasp - q_pre));
   {

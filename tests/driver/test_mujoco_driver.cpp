@@ -134,6 +134,9 @@ TEST(MujocoDriver, PowerGraspOfATubeLifts) {
   // An enveloping grasp: palm, thumb and fingers all touch it.
   EXPECT_TRUE(contains(r.contacts, "palm")) << executionResultSummary(r);
   EXPECT_GE(r.contacts.size(), 5u) << executionResultSummary(r);
+  // The hand-placed grasp pose already touches it; the squeeze adds links.
+  EXPECT_FALSE(r.approach_contacts.empty()) << executionResultSummary(r);
+  EXPECT_GE(r.grasp_contacts.size(), r.approach_contacts.size()) << executionResultSummary(r);
   // It is held, not balanced: little slip over the 10 s hold, and the disturbance test passes.
   EXPECT_LT(r.hold_displacement, 0.02) << executionResultSummary(r);
   EXPECT_TRUE(r.disturbance.run);
@@ -162,6 +165,7 @@ TEST(MujocoDriver, SameGraspTenCentimetresAwayNeverLifts) {
   const ExecutionResult r = driver().execute(req);
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.outcome, ExecutionOutcome::NeverLifted) << executionResultSummary(r);
+  EXPECT_TRUE(r.approach_contacts.empty()) << executionResultSummary(r);  // missed: nothing touched at any point
   EXPECT_TRUE(r.grasp_contacts.empty()) << executionResultSummary(r);
   EXPECT_LT(r.final_height, 0.01);
   EXPECT_FALSE(r.disturbance.run);

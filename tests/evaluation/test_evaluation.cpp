@@ -138,13 +138,22 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
     r.seconds_total = i;
     rs.push_back(r);
   }
-  // Three of the five failures never lifted: no contact, fingers only, fingers and thumb.
-  rs[0].first_outcome = rs[4].first_outcome = rs[8].first_outcome = "never_lifted";
+  // Four of the five failures never lifted: missed, pushed out, fingers only, fingers and thumb.
+  rs[0].first_outcome = rs[4].first_outcome = rs[8].first_outcome = rs[12].first_outcome = "never_lifted";
   rs[4].grasp_contacts = {"index_distal", "palm"};
   rs[8].grasp_contacts = {"index_distal", "thumb_distal"};
+  rs[12].approach_contacts = {"palm"};
+  rs[12].grasp_contacts = {};
   rs[3].first_reason = "a reason | with a bar";
   const TrialRecord back = recordFromJson(recordToJson(rs[3]), "test");
   EXPECT_EQ(back.first_reason, rs[3].first_reason);
+  EXPECT_EQ(recordFromJson(recordToJson(rs[12]), "test").approach_contacts, rs[12].approach_contacts);
+  {
+    // A record stored before the grasp pose's contacts were recorded still loads (--resume).
+    auto old = nlohmann::json::parse(recordToJson(rs[12]));
+    old.erase("approach_contacts");
+    EXPECT_TRUE(recordFromJson(old.dump(), "old").approach_contacts.empty());
+  }
   EXPECT_EQ(back.object_source, "/x/o3");
   EXPECT_EQ(back.penetration_mm, 4.0);
   EXPECT_NE(errorOf([] { recordFromJson("{\"seed\": 1}", "store.jsonl:7"); }).find("store.jsonl:7"), std::string::npos);
@@ -161,9 +170,10 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   EXPECT_EQ(s.disturbance_success, 10);
   EXPECT_EQ(s.errors, 1);
   EXPECT_EQ(s.outcomes.at("ok"), 15);
-  EXPECT_EQ(s.outcomes.at("dropped"), 2);
-  EXPECT_EQ(s.outcomes.at("never_lifted"), 3);
-  EXPECT_EQ(s.never_lifted_no_contact, 1);
+  EXPECT_EQ(s.outcomes.at("dropped"), 1);
+  EXPECT_EQ(s.outcomes.at("never_lifted"), 4);
+  EXPECT_EQ(s.never_lifted_missed, 1);
+  EXPECT_EQ(s.never_lifted_pushed, 1);
   EXPECT_EQ(s.never_lifted_no_thumb, 1);
   EXPECT_EQ(s.never_lifted_with_thumb, 1);
   EXPECT_EQ(s.outcomes.at("error (load)"), 1);

@@ -36,6 +36,7 @@ std::string executionResultToJson(const ExecutionResult& r, int indent) {
   j["hold_rotation"] = num(r.hold_rotation);
   j["final_height"] = num(r.final_height);
   j["max_rise"] = num(r.max_rise);
+  j["approach_contacts"] = r.approach_contacts;
   j["grasp_contacts"] = r.grasp_contacts;
   j["contacts"] = r.contacts;
   const Pose& p = r.final_object_pose;
@@ -71,6 +72,7 @@ std::string executionResultSummary(const ExecutionResult& r) {
     for (const auto& n : v) out += (out.empty() ? "" : ", ") + n;
     return out.empty() ? std::string("none") : out;
   };
+  s += "contacts at the grasp pose: " + list(r.approach_contacts) + "\n";
   s += "contacts after the squeeze: " + list(r.grasp_contacts) + "\n";
   s += "contacts at the end: " + list(r.contacts) + "\n";
   if (r.disturbance.run) {

@@ -130,12 +130,13 @@ std::string reportMarkdown(const ReportInput& in, const std::vector<TrialRecord>
     md << row(t, c);
   }
   if (outcomes.count("never_lifted")) {
-    md << "\nNever lifted, by the hand's contacts on the object after the squeeze:\n\n"
-       << header("Contacts after the squeeze", in.configurations);
+    md << "\nNever lifted, by the hand's contacts on the object at the grasp pose and after the squeeze:\n\n"
+       << header("Contacts", in.configurations);
     const std::pair<const char*, int ConfigSummary::*> kinds[] = {
-        {"none (missed, or pushed out of reach)", &ConfigSummary::never_lifted_no_contact},
-        {"some, the thumb not among them", &ConfigSummary::never_lifted_no_thumb},
-        {"some, with the thumb (the grip did not hold)", &ConfigSummary::never_lifted_with_thumb}};
+        {"none at the grasp pose, none after the squeeze (missed)", &ConfigSummary::never_lifted_missed},
+        {"some at the grasp pose, none after the squeeze (pushed out of reach)", &ConfigSummary::never_lifted_pushed},
+        {"after the squeeze, the thumb not among them", &ConfigSummary::never_lifted_no_thumb},
+        {"after the squeeze, with the thumb (the grip did not hold)", &ConfigSummary::never_lifted_with_thumb}};
     for (const auto& [label, field] : kinds) {
       c.clear();
       for (const auto& s : sums) c.push_back(std::to_string(s.*field));
@@ -253,7 +254,8 @@ std::string reportJson(const ReportInput& in, const std::vector<TrialRecord>& re
     x["first_choice_types"] = s.first_types;
     x["first_choice_type_successes"] = s.first_type_successes;
     x["outcomes"] = s.outcomes;
-    x["never_lifted_contacts"] = {{"none", s.never_lifted_no_contact},
+    x["never_lifted_contacts"] = {{"missed", s.never_lifted_missed},
+                                  {"pushed_out", s.never_lifted_pushed},
                                   {"without_thumb", s.never_lifted_no_thumb},
                                   {"with_thumb", s.never_lifted_with_thumb}};
     x["seconds_query"] = ts(s.query);

@@ -103,7 +103,8 @@ struct TrialRecord {
   std::string first_outcome, first_reason;  ///< toString(ExecutionOutcome), the driver's line
   double penetration_mm = -1;     ///< the hand into the full mesh at the grasp pose; < 0: not measured
   double hold_displacement_mm = 0, hold_rotation_deg = 0;
-  std::vector<std::string> grasp_contacts;
+  std::vector<std::string> approach_contacts;  ///< links touching the object at the grasp pose (before the squeeze)
+  std::vector<std::string> grasp_contacts;     ///< links touching it after the squeeze
   bool disturbance_run = false, disturbance_success = false;
   double disturbance_displacement_mm = 0, disturbance_rotation_deg = 0;  ///< the worst direction
   // Best grasp of the second-best type.
@@ -135,10 +136,12 @@ struct ConfigSummary {
   std::map<std::string, int> first_types;                  ///< Table 3 analogue
   std::map<std::string, int> first_type_successes;
   std::map<std::string, int> outcomes;                     ///< "ok", "dropped", ..., "error", "no_grasp"
-  /// First choices never lifted, by the hand's contacts on the object after the squeeze:
-  /// none (the hand missed it or the squeeze pushed it out of reach), links without the thumb
-  /// (nothing opposed the fingers), links with the thumb (a grip that did not hold).
-  int never_lifted_no_contact = 0, never_lifted_no_thumb = 0, never_lifted_with_thumb = 0;
+  /// First choices never lifted, by the hand's contacts on the object: none at the grasp pose
+  /// nor after the squeeze (the hand missed it), some at the grasp pose but none after the
+  /// squeeze (pushed out of reach), links without the thumb after the squeeze (nothing opposed
+  /// the fingers), links with the thumb (a grip that did not hold). Records stored before the
+  /// grasp pose's contacts were recorded count as missed when nothing touched after the squeeze.
+  int never_lifted_missed = 0, never_lifted_pushed = 0, never_lifted_no_thumb = 0, never_lifted_with_thumb = 0;
   TimeStats query, optimisation, total;                    ///< s, over planned trials
 };
 ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::string& configuration);
