@@ -276,6 +276,8 @@ ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::stri
     } else {
       ++s.outcomes[r.first_outcome.empty() ? "unknown" : r.first_outcome];
       if (r.first_outcome == "never_lifted") {
+        // The thumb is the links named thumb* (the DLR-HIT II's and the usual URDF naming); a
+        // hand without such links counts every grip as "without the thumb".
         const bool thumb = std::any_of(r.grasp_contacts.begin(), r.grasp_contacts.end(),
                                        [](const std::string& l) { return l.rfind("thumb", 0) == 0; });
         if (r.grasp_contacts.empty()) ++(r.approach_contacts.empty() ? s.never_lifted_missed : s.never_lifted_pushed);
