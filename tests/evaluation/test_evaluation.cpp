@@ -17,6 +17,8 @@
 #include "poegrasp/hand/urdf_hand.hpp"
 #include "poegrasp/inference/grasp_io.hpp"
 #include "poegrasp/learning/learner.hpp"
+// The report's renderer is internal to the core; its header is read from the source tree.
+#include "../../framework/src/evaluation/report.hpp"
 
 using namespace poegrasp;
 using namespace poegrasp::eval;
@@ -184,6 +186,26 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   EXPECT_DOUBLE_EQ(s.penetration_p95_mm, 19.0);  // nearest rank: ceil(0.95 * 20) = 19th value
   EXPECT_DOUBLE_EQ(s.total.max, 19.0);
   EXPECT_DOUBLE_EQ(s.total.median, 10.0);  // of 1..19 (the trial with 0 s did not plan: skipped)
+
+  // The report renders the never-lifted split, in Markdown and in JSON.
+  EvalOptions eo;
+  eo.views = 1;
+  eo.seeds = 1;
+  eo.command_line = "test";
+  detail::ReportInput in;
+  in.options = &eo;
+  detail::ResolvedConfiguration rc;
+  rc.request.name = "c";
+  in.configurations = {rc};
+  in.trials_total = rs.size();
+  const std::string md = detail::reportMarkdown(in, rs, {s});
+  for (const char* row : {"| none at the grasp pose, none after the squeeze (missed) | 1 |",
+                          "| some at the grasp pose, none after the squeeze (pushed out of reach) | 1 |",
+                          "| after the squeeze, the thumb not among them | 1 |",
+                          "| after the squeeze, with the thumb (the grip did not hold) | 1 |", "| never_lifted | 4 |"})
+    EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
+  const auto j = nlohmann::json::parse(detail::reportJson(in, rs, {s}));
+  EXPECT_EQ(j.at("summaries").at("c").at("never_lifted_contacts").at("pushed_out"), 1);
 }
 
 // A tiny run end to end: a cylinder and an unreadable mesh, reduced planner, shortened hold.
