@@ -146,6 +146,7 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   rs[8].grasp_contacts = {"index_distal", "thumb_distal"};
   rs[12].approach_contacts = {"palm"};
   rs[12].grasp_contacts = {};
+  for (int i : {0, 12}) rs[static_cast<std::size_t>(i)].approach_recorded = true;
   rs[3].first_reason = "a reason | with a bar";
   const TrialRecord back = recordFromJson(recordToJson(rs[3]), "test");
   EXPECT_EQ(back.first_reason, rs[3].first_reason);
@@ -154,7 +155,15 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
     // A record stored before the grasp pose's contacts were recorded still loads (--resume).
     auto old = nlohmann::json::parse(recordToJson(rs[12]));
     old.erase("approach_contacts");
-    EXPECT_TRUE(recordFromJson(old.dump(), "old").approach_contacts.empty());
+    const TrialRecord o = recordFromJson(old.dump(), "old");
+    EXPECT_TRUE(o.approach_contacts.empty());
+    EXPECT_FALSE(o.approach_recorded);
+    // Nothing after the squeeze and no grasp-pose record: neither missed nor pushed.
+    std::vector<TrialRecord> one{o};
+    one[0].grasp_contacts.clear();
+    const ConfigSummary so = summarise(one, "c");
+    EXPECT_EQ(so.never_lifted_no_contact_unsplit, 1);
+    EXPECT_EQ(so.never_lifted_missed + so.never_lifted_pushed, 0);
   }
   EXPECT_EQ(back.object_source, "/x/o3");
   EXPECT_EQ(back.penetration_mm, 4.0);

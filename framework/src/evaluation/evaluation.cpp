@@ -183,7 +183,7 @@ std::string recordToJson(const TrialRecord& r) {
   j["penetration_mm"] = r.penetration_mm;
   j["hold_displacement_mm"] = r.hold_displacement_mm;
   j["hold_rotation_deg"] = r.hold_rotation_deg;
-  j["approach_contacts"] = r.approach_contacts;
+  if (r.approach_recorded) j["approach_contacts"] = r.approach_contacts;
   j["grasp_contacts"] = r.grasp_contacts;
   j["disturbance_run"] = r.disturbance_run;
   j["disturbance_success"] = r.disturbance_success;
@@ -228,7 +228,8 @@ TrialRecord recordFromJson(const std::string& line, const std::string& source) {
     r.penetration_mm = j.at("penetration_mm").get<double>();
     r.hold_displacement_mm = j.at("hold_displacement_mm").get<double>();
     r.hold_rotation_deg = j.at("hold_rotation_deg").get<double>();
-    // Absent from records stored before it was recorded (session 15): empty.
+    // Absent from records stored before it was recorded (session 15).
+    r.approach_recorded = j.contains("approach_contacts");
     r.approach_contacts = j.value("approach_contacts", std::vector<std::string>{});
     r.grasp_contacts = j.at("grasp_contacts").get<std::vector<std::string>>();
     r.disturbance_run = j.at("disturbance_run").get<bool>();
@@ -280,7 +281,9 @@ ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::stri
         // hand without such links counts every grip as "without the thumb".
         const bool thumb = std::any_of(r.grasp_contacts.begin(), r.grasp_contacts.end(),
                                        [](const std::string& l) { return l.rfind("thumb", 0) == 0; });
-        if (r.grasp_contacts.empty()) ++(r.approach_contacts.empty() ? s.never_lifted_missed : s.never_lifted_pushed);
+        if (r.grasp_contacts.empty())
+          ++(!r.approach_recorded ? s.never_lifted_no_contact_unsplit
+                                  : r.approach_contacts.empty() ? s.never_lifted_missed : s.never_lifted_pushed);
         else if (thumb) ++s.never_lifted_with_thumb;
         else ++s.never_lifted_no_thumb;
       }

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -142,6 +143,12 @@ std::string reportMarkdown(const ReportInput& in, const std::vector<TrialRecord>
       for (const auto& s : sums) c.push_back(std::to_string(s.*field));
       md << row(label, c);
     }
+    // Records from before session 15 kept by --resume: their grasp pose's contacts are unknown.
+    if (std::any_of(sums.begin(), sums.end(), [](const ConfigSummary& s) { return s.never_lifted_no_contact_unsplit > 0; })) {
+      c.clear();
+      for (const auto& s : sums) c.push_back(std::to_string(s.never_lifted_no_contact_unsplit));
+      md << row("none after the squeeze (stored before the grasp pose's contacts were recorded)", c);
+    }
   }
 
   md << "\n## Configurations\n\n";
@@ -257,7 +264,8 @@ std::string reportJson(const ReportInput& in, const std::vector<TrialRecord>& re
     x["never_lifted_contacts"] = {{"missed", s.never_lifted_missed},
                                   {"pushed_out", s.never_lifted_pushed},
                                   {"without_thumb", s.never_lifted_no_thumb},
-                                  {"with_thumb", s.never_lifted_with_thumb}};
+                                  {"with_thumb", s.never_lifted_with_thumb},
+                                  {"no_contact_unsplit", s.never_lifted_no_contact_unsplit}};
     x["seconds_query"] = ts(s.query);
     x["seconds_optimisation"] = ts(s.optimisation);
     x["seconds_total"] = ts(s.total);

@@ -210,6 +210,7 @@ void runExecutions(TrialRecord& r, const PreparedConfiguration& pc, const Grasps
   r.hold_displacement_mm = 1000.0 * e1.hold_displacement;
   r.hold_rotation_deg = e1.hold_rotation * 180.0 / M_PI;
   r.approach_contacts = e1.approach_contacts;
+  r.approach_recorded = true;
   r.grasp_contacts = e1.grasp_contacts;
   r.disturbance_run = e1.disturbance.run;
   r.disturbance_success = e1.disturbance.run && e1.disturbance.success;

@@ -104,6 +104,7 @@ struct TrialRecord {
   double penetration_mm = -1;     ///< the hand into the full mesh at the grasp pose; < 0: not measured
   double hold_displacement_mm = 0, hold_rotation_deg = 0;
   std::vector<std::string> approach_contacts;  ///< links touching the object at the grasp pose (before the squeeze)
+  bool approach_recorded = false;  ///< approach_contacts was recorded (records stored before session 15 lack it)
   std::vector<std::string> grasp_contacts;     ///< links touching it after the squeeze
   bool disturbance_run = false, disturbance_success = false;
   double disturbance_displacement_mm = 0, disturbance_rotation_deg = 0;  ///< the worst direction
@@ -139,9 +140,11 @@ struct ConfigSummary {
   /// First choices never lifted, by the hand's contacts on the object: none at the grasp pose
   /// nor after the squeeze (the hand missed it), some at the grasp pose but none after the
   /// squeeze (pushed out of reach), links without the thumb after the squeeze (nothing opposed
-  /// the fingers), links with the thumb (a grip that did not hold). Records stored before the
-  /// grasp pose's contacts were recorded count as missed when nothing touched after the squeeze.
+  /// the fingers), links with the thumb (a grip that did not hold). A record stored before the
+  /// grasp pose's contacts were recorded, with nothing touching after the squeeze, is counted
+  /// apart (never_lifted_no_contact_unsplit), neither missed nor pushed.
   int never_lifted_missed = 0, never_lifted_pushed = 0, never_lifted_no_thumb = 0, never_lifted_with_thumb = 0;
+  int never_lifted_no_contact_unsplit = 0;
   TimeStats query, optimisation, total;                    ///< s, over planned trials
 };
 ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::string& configuration);
