@@ -487,7 +487,8 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
     if (m->body_rootid[m->dof_bodyid[k]] == s.palm) d->qvel[k] = 0;
   s.handContacts(true);
   mj_forward(m, d);
-  const double rest_com_z = s.bodyCom(s.object).z();
+  const Vec3 rest_com = s.bodyCom(s.object);
+  const double rest_com_z = rest_com.z();
   auto objectLowest = [&]() {
     const Pose p = s.bodyPose(s.object);
     double lo = 1e9;
@@ -567,7 +568,11 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
   }
 
   // --- 3. squeeze: targets past the grasp, clamped; the torque limits bound the force
+  // Positions as of the last step's start (mj_step leaves them one step, 2 ms, behind): no extra
+  // mj_forward here, which would recompute the contacts the next step's solver starts from.
   r.approach_contacts = linkNames(s.touchingLinks());
+  const Vec3 approached_com = s.bodyCom(s.object);
+  r.approach_displacement = (approached_com - rest_com).norm();
   phase("approached");
   const Eigen::VectorXd q_target = hand_->clampAndCouple(q_grasp + o_.squeeze_factor * (q_grasp - q_pre));
   {
@@ -580,6 +585,7 @@ ExecutionResult Driver::execute(const ExecutionRequest& req) const {
   }
   r.grasp_contacts = linkNames(s.touchingLinks());
   r.squeeze_penetration = s.objectPenetration();
+  r.squeeze_displacement = (s.bodyCom(s.object) - approached_com).norm();
   phase("squeezed");
   mjData* snapshot = mj_copyData(nullptr, m, d);
   struct DataFree {

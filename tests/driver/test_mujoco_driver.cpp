@@ -137,6 +137,12 @@ TEST(MujocoDriver, PowerGraspOfATubeLifts) {
   // The hand-placed grasp pose already touches it; the squeeze adds links.
   EXPECT_FALSE(r.approach_contacts.empty()) << executionResultSummary(r);
   EXPECT_GE(r.grasp_contacts.size(), r.approach_contacts.size()) << executionResultSummary(r);
+  // The closing fingers pull the tube into the palm (about 1 cm as they close at the grasp pose,
+  // 2 cm in the squeeze: the palm touches it only after the squeeze), so a displacement alone is
+  // no failure; the evaluation counts it only when nothing touches the object afterwards.
+  EXPECT_FALSE(contains(r.approach_contacts, "palm")) << executionResultSummary(r);
+  EXPECT_GT(r.squeeze_displacement, 5e-3) << executionResultSummary(r);
+  EXPECT_LT(r.approach_displacement + r.squeeze_displacement, 0.05) << executionResultSummary(r);
   // It is held, not balanced: little slip over the 10 s hold, and the disturbance test passes.
   EXPECT_LT(r.hold_displacement, 0.02) << executionResultSummary(r);
   EXPECT_TRUE(r.disturbance.run);
@@ -167,9 +173,22 @@ TEST(MujocoDriver, SameGraspTenCentimetresAwayNeverLifts) {
   EXPECT_EQ(r.outcome, ExecutionOutcome::NeverLifted) << executionResultSummary(r);
   EXPECT_TRUE(r.approach_contacts.empty()) << executionResultSummary(r);  // missed: nothing touched at any point
   EXPECT_TRUE(r.grasp_contacts.empty()) << executionResultSummary(r);
+  EXPECT_LT(r.approach_displacement, 1e-3) << executionResultSummary(r);  // and the tube never moved
+  EXPECT_LT(r.squeeze_displacement, 1e-3) << executionResultSummary(r);
   EXPECT_LT(r.final_height, 0.01);
   EXPECT_FALSE(r.disturbance.run);
   EXPECT_NE(r.reason.find("never rose"), std::string::npos) << r.reason;
+}
+
+// The same path ending 3 cm further on: the palm drives into the tube on the way, and the driver
+// reports how far the approach moved it (the evaluation's "knocked away during the approach").
+TEST(MujocoDriver, AnApproachThroughTheObjectReportsItsDisplacement) {
+  ExecutionRequest req = tubeGrasp(Vec3(0, -0.03, 0));
+  req.options.disturbance = false;
+  const ExecutionResult r = driver().execute(req);
+  EXPECT_NE(r.outcome, ExecutionOutcome::Infeasible) << executionResultSummary(r);
+  EXPECT_GT(r.approach_displacement, 0.01) << executionResultSummary(r);
+  EXPECT_NE(executionResultToJson(r).find("\"approach_displacement\""), std::string::npos);
 }
 
 TEST(MujocoDriver, PregraspInsideTheObjectIsInfeasible) {

@@ -140,13 +140,42 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
     r.seconds_total = i;
     rs.push_back(r);
   }
-  // Four of the five failures never lifted: missed, pushed out, fingers only, fingers and thumb.
+  // Four of the five failures never lifted: missed (it did not move), knocked away by the
+  // squeeze, fingers only, fingers and thumb.
   rs[0].first_outcome = rs[4].first_outcome = rs[8].first_outcome = rs[12].first_outcome = "never_lifted";
   rs[4].grasp_contacts = {"index_distal", "palm"};
   rs[8].grasp_contacts = {"index_distal", "thumb_distal"};
   rs[12].approach_contacts = {"palm"};
   rs[12].grasp_contacts = {};
   for (int i : {0, 12}) rs[static_cast<std::size_t>(i)].approach_recorded = true;
+  rs[0].approach_displacement_mm = 0.4;
+  rs[0].squeeze_displacement_mm = 4.9;  // below kKnockedAwayMm: never touched
+  rs[12].approach_displacement_mm = 1.0;
+  rs[12].squeeze_displacement_mm = 38.0;
+  {
+    const TrialRecord b12 = recordFromJson(recordToJson(rs[12]), "test");
+    EXPECT_DOUBLE_EQ(b12.approach_displacement_mm, 1.0);
+    EXPECT_DOUBLE_EQ(b12.squeeze_displacement_mm, 38.0);
+    // Knocked away before the grasp pose: the approach's displacement decides first.
+    std::vector<TrialRecord> one{b12};
+    one[0].approach_displacement_mm = 12.0;
+    const ConfigSummary sa = summarise(one, "c");
+    EXPECT_EQ(sa.never_lifted_knocked_approach, 1);
+    EXPECT_EQ(sa.never_lifted_knocked_squeeze + sa.never_lifted_missed + sa.never_lifted_pushed, 0);
+    // Stored before the displacements were recorded (session 15): split by the grasp pose's
+    // contacts, the fields written only when recorded.
+    auto s15 = nlohmann::json::parse(recordToJson(rs[12]));
+    s15.erase("approach_displacement_mm");
+    s15.erase("squeeze_displacement_mm");
+    EXPECT_FALSE(nlohmann::json::parse(recordToJson(recordFromJson(s15.dump(), "s15"))).contains("squeeze_displacement_mm"));
+    std::vector<TrialRecord> legacy{recordFromJson(s15.dump(), "s15"), recordFromJson(s15.dump(), "s15")};
+    EXPECT_LT(legacy[0].squeeze_displacement_mm, 0.0);
+    legacy[1].approach_contacts.clear();
+    const ConfigSummary sl = summarise(legacy, "c");
+    EXPECT_EQ(sl.never_lifted_pushed, 1);
+    EXPECT_EQ(sl.never_lifted_untouched_at_grasp, 1);
+    EXPECT_EQ(sl.never_lifted_missed + sl.never_lifted_knocked_squeeze, 0);
+  }
   rs[3].first_reason = "a reason | with a bar";
   const TrialRecord back = recordFromJson(recordToJson(rs[3]), "test");
   EXPECT_EQ(back.first_reason, rs[3].first_reason);
@@ -155,6 +184,8 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
     // A record stored before the grasp pose's contacts were recorded still loads (--resume).
     auto old = nlohmann::json::parse(recordToJson(rs[12]));
     old.erase("approach_contacts");
+    old.erase("approach_displacement_mm");
+    old.erase("squeeze_displacement_mm");
     const TrialRecord o = recordFromJson(old.dump(), "old");
     EXPECT_TRUE(o.approach_contacts.empty());
     EXPECT_FALSE(o.approach_recorded);
@@ -163,7 +194,7 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
     one[0].grasp_contacts.clear();
     const ConfigSummary so = summarise(one, "c");
     EXPECT_EQ(so.never_lifted_no_contact_unsplit, 1);
-    EXPECT_EQ(so.never_lifted_missed + so.never_lifted_pushed, 0);
+    EXPECT_EQ(so.never_lifted_missed + so.never_lifted_pushed + so.never_lifted_untouched_at_grasp, 0);
   }
   EXPECT_EQ(back.object_source, "/x/o3");
   EXPECT_EQ(back.penetration_mm, 4.0);
@@ -184,7 +215,8 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   EXPECT_EQ(s.outcomes.at("dropped"), 1);
   EXPECT_EQ(s.outcomes.at("never_lifted"), 4);
   EXPECT_EQ(s.never_lifted_missed, 1);
-  EXPECT_EQ(s.never_lifted_pushed, 1);
+  EXPECT_EQ(s.never_lifted_knocked_squeeze, 1);
+  EXPECT_EQ(s.never_lifted_knocked_approach + s.never_lifted_pushed + s.never_lifted_untouched_at_grasp, 0);
   EXPECT_EQ(s.never_lifted_no_thumb, 1);
   EXPECT_EQ(s.never_lifted_with_thumb, 1);
   EXPECT_EQ(s.outcomes.at("error (load)"), 1);
@@ -208,13 +240,17 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   in.configurations = {rc};
   in.trials_total = rs.size();
   const std::string md = detail::reportMarkdown(in, rs, {s});
-  for (const char* row : {"| none at the grasp pose, none after the squeeze (missed) | 1 |",
-                          "| some at the grasp pose, none after the squeeze (pushed out of reach) | 1 |",
+  for (const char* row : {"| none after the squeeze, the object never touched (missed) | 1 |",
+                          "| none after the squeeze, the object knocked away by the squeeze | 1 |",
+                          "| none after the squeeze, the object knocked away during the approach | 0 |",
                           "| after the squeeze, the thumb not among them | 1 |",
                           "| after the squeeze, with the thumb (the grip did not hold) | 1 |", "| never_lifted | 4 |"})
     EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
   const auto j = nlohmann::json::parse(detail::reportJson(in, rs, {s}));
-  EXPECT_EQ(j.at("summaries").at("c").at("never_lifted_contacts").at("pushed_out"), 1);
+  EXPECT_EQ(j.at("summaries").at("c").at("never_lifted_contacts").at("knocked_away_squeeze"), 1);
+  EXPECT_EQ(j.at("summaries").at("c").at("never_lifted_contacts").at("pushed_out"), 0);
+  // The session-15 rows appear only when such records are there.
+  EXPECT_EQ(md.find("stored before the displacements were recorded"), std::string::npos) << md;
 }
 
 // A tiny run end to end: a cylinder and an unreadable mesh, reduced planner, shortened hold.

@@ -36,6 +36,8 @@ std::string executionResultToJson(const ExecutionResult& r, int indent) {
   j["hold_rotation"] = num(r.hold_rotation);
   j["final_height"] = num(r.final_height);
   j["max_rise"] = num(r.max_rise);
+  j["approach_displacement"] = num(r.approach_displacement);
+  j["squeeze_displacement"] = num(r.squeeze_displacement);
   j["approach_contacts"] = r.approach_contacts;
   j["grasp_contacts"] = r.grasp_contacts;
   j["contacts"] = r.contacts;
@@ -66,6 +68,9 @@ std::string executionResultSummary(const ExecutionResult& r) {
                 "start penetration %.1f mm, after the squeeze %.1f mm; hold slip %.1f mm (max %.1f mm), rotation %.1f deg; final lowest point %.3f m\n",
                 1e3 * r.start_penetration, 1e3 * r.squeeze_penetration, 1e3 * r.hold_displacement, 1e3 * r.hold_max_displacement,
                 r.hold_rotation * 180.0 / M_PI, r.final_height);
+  s += buf;
+  std::snprintf(buf, sizeof buf, "the object moved %.1f mm during the approach, %.1f mm during the squeeze\n",
+                1e3 * r.approach_displacement, 1e3 * r.squeeze_displacement);
   s += buf;
   auto list = [](const std::vector<std::string>& v) {
     std::string out;

@@ -185,6 +185,8 @@ std::string recordToJson(const TrialRecord& r) {
   j["hold_rotation_deg"] = r.hold_rotation_deg;
   if (r.approach_recorded) j["approach_contacts"] = r.approach_contacts;
   j["grasp_contacts"] = r.grasp_contacts;
+  if (r.approach_displacement_mm >= 0) j["approach_displacement_mm"] = r.approach_displacement_mm;
+  if (r.squeeze_displacement_mm >= 0) j["squeeze_displacement_mm"] = r.squeeze_displacement_mm;
   j["disturbance_run"] = r.disturbance_run;
   j["disturbance_success"] = r.disturbance_success;
   j["disturbance_displacement_mm"] = r.disturbance_displacement_mm;
@@ -232,6 +234,9 @@ TrialRecord recordFromJson(const std::string& line, const std::string& source) {
     r.approach_recorded = j.contains("approach_contacts");
     r.approach_contacts = j.value("approach_contacts", std::vector<std::string>{});
     r.grasp_contacts = j.at("grasp_contacts").get<std::vector<std::string>>();
+    // Absent from records stored before they were recorded (session 16): -1.
+    r.approach_displacement_mm = j.value("approach_displacement_mm", -1.0);
+    r.squeeze_displacement_mm = j.value("squeeze_displacement_mm", -1.0);
     r.disturbance_run = j.at("disturbance_run").get<bool>();
     r.disturbance_success = j.at("disturbance_success").get<bool>();
     r.disturbance_displacement_mm = j.at("disturbance_displacement_mm").get<double>();
@@ -281,9 +286,15 @@ ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::stri
         // hand without such links counts every grip as "without the thumb".
         const bool thumb = std::any_of(r.grasp_contacts.begin(), r.grasp_contacts.end(),
                                        [](const std::string& l) { return l.rfind("thumb", 0) == 0; });
-        if (r.grasp_contacts.empty())
+        const double knocked = ConfigSummary::kKnockedAwayMm;
+        if (r.grasp_contacts.empty() && r.approach_displacement_mm >= 0 && r.squeeze_displacement_mm >= 0)
+          ++(r.approach_displacement_mm > knocked  ? s.never_lifted_knocked_approach
+             : r.squeeze_displacement_mm > knocked ? s.never_lifted_knocked_squeeze
+                                                   : s.never_lifted_missed);
+        else if (r.grasp_contacts.empty())
           ++(!r.approach_recorded ? s.never_lifted_no_contact_unsplit
-                                  : r.approach_contacts.empty() ? s.never_lifted_missed : s.never_lifted_pushed);
+                                  : r.approach_contacts.empty() ? s.never_lifted_untouched_at_grasp
+                                                                : s.never_lifted_pushed);
         else if (thumb) ++s.never_lifted_with_thumb;
         else ++s.never_lifted_no_thumb;
       }

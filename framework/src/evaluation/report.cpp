@@ -131,14 +131,28 @@ std::string reportMarkdown(const ReportInput& in, const std::vector<TrialRecord>
     md << row(t, c);
   }
   if (outcomes.count("never_lifted")) {
-    md << "\nNever lifted, by the hand's contacts on the object at the grasp pose and after the squeeze:\n\n"
+    md << "\nNever lifted, by the hand's contacts on the object after the squeeze and how far the object moved"
+          " (more than 5 mm: knocked away):\n\n"
        << header("Contacts", in.configurations);
     const std::pair<const char*, int ConfigSummary::*> kinds[] = {
-        {"none at the grasp pose, none after the squeeze (missed)", &ConfigSummary::never_lifted_missed},
-        {"some at the grasp pose, none after the squeeze (pushed out of reach)", &ConfigSummary::never_lifted_pushed},
+        {"none after the squeeze, the object knocked away during the approach", &ConfigSummary::never_lifted_knocked_approach},
+        {"none after the squeeze, the object knocked away by the squeeze", &ConfigSummary::never_lifted_knocked_squeeze},
+        {"none after the squeeze, the object never touched (missed)", &ConfigSummary::never_lifted_missed},
         {"after the squeeze, the thumb not among them", &ConfigSummary::never_lifted_no_thumb},
         {"after the squeeze, with the thumb (the grip did not hold)", &ConfigSummary::never_lifted_with_thumb}};
     for (const auto& [label, field] : kinds) {
+      c.clear();
+      for (const auto& s : sums) c.push_back(std::to_string(s.*field));
+      md << row(label, c);
+    }
+    // Records from session 15 kept by --resume: split by the grasp pose's contacts only.
+    const std::pair<const char*, int ConfigSummary::*> legacy[] = {
+        {"none after the squeeze, none at the grasp pose (stored before the displacements were recorded)",
+         &ConfigSummary::never_lifted_untouched_at_grasp},
+        {"none after the squeeze, some at the grasp pose (stored before the displacements were recorded)",
+         &ConfigSummary::never_lifted_pushed}};
+    for (const auto& [label, field] : legacy) {
+      if (std::none_of(sums.begin(), sums.end(), [f = field](const ConfigSummary& s) { return s.*f > 0; })) continue;
       c.clear();
       for (const auto& s : sums) c.push_back(std::to_string(s.*field));
       md << row(label, c);
@@ -261,7 +275,10 @@ std::string reportJson(const ReportInput& in, const std::vector<TrialRecord>& re
     x["first_choice_types"] = s.first_types;
     x["first_choice_type_successes"] = s.first_type_successes;
     x["outcomes"] = s.outcomes;
-    x["never_lifted_contacts"] = {{"missed", s.never_lifted_missed},
+    x["never_lifted_contacts"] = {{"knocked_away_approach", s.never_lifted_knocked_approach},
+                                  {"knocked_away_squeeze", s.never_lifted_knocked_squeeze},
+                                  {"missed", s.never_lifted_missed},
+                                  {"untouched_at_grasp_pose", s.never_lifted_untouched_at_grasp},
                                   {"pushed_out", s.never_lifted_pushed},
                                   {"without_thumb", s.never_lifted_no_thumb},
                                   {"with_thumb", s.never_lifted_with_thumb},

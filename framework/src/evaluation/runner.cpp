@@ -212,6 +212,8 @@ void runExecutions(TrialRecord& r, const PreparedConfiguration& pc, const Grasps
   r.approach_contacts = e1.approach_contacts;
   r.approach_recorded = true;
   r.grasp_contacts = e1.grasp_contacts;
+  r.approach_displacement_mm = 1000.0 * e1.approach_displacement;
+  r.squeeze_displacement_mm = 1000.0 * e1.squeeze_displacement;
   r.disturbance_run = e1.disturbance.run;
   r.disturbance_success = e1.disturbance.run && e1.disturbance.success;
   for (std::size_t i = 0; i < 6; ++i) {

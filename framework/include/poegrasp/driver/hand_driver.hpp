@@ -61,6 +61,11 @@ struct ExecutionResult {
   double hold_rotation = 0;      ///< rad: object rotation in the hand frame, end vs start of the hold
   double final_height = 0;       ///< m: the object's lowest point at the end
   double max_rise = 0;           ///< m: the largest rise of the object's centre of mass above its rest height
+  /// m: how far the object's centre of mass moved during the approach (settled to grasp pose) and
+  /// during the squeeze: an object knocked away before the fingers close tells a different failure
+  /// from one never touched (docs/simulation.md).
+  double approach_displacement = 0;
+  double squeeze_displacement = 0;
   std::vector<std::string> approach_contacts;  ///< hand links touching the object at the grasp pose (before the squeeze)
   std::vector<std::string> grasp_contacts;  ///< hand links touching the object after the squeeze
   std::vector<std::string> contacts;        ///< hand links touching the object at the end

@@ -106,6 +106,9 @@ struct TrialRecord {
   std::vector<std::string> approach_contacts;  ///< links touching the object at the grasp pose (before the squeeze)
   bool approach_recorded = false;  ///< approach_contacts was recorded (records stored before session 15 lack it)
   std::vector<std::string> grasp_contacts;     ///< links touching it after the squeeze
+  /// mm the object moved during the approach and during the squeeze (ExecutionResult); < 0: not
+  /// recorded (records stored before session 16).
+  double approach_displacement_mm = -1, squeeze_displacement_mm = -1;
   bool disturbance_run = false, disturbance_success = false;
   double disturbance_displacement_mm = 0, disturbance_rotation_deg = 0;  ///< the worst direction
   // Best grasp of the second-best type.
@@ -137,14 +140,22 @@ struct ConfigSummary {
   std::map<std::string, int> first_types;                  ///< Table 3 analogue
   std::map<std::string, int> first_type_successes;
   std::map<std::string, int> outcomes;                     ///< "ok", "dropped", ..., "error", "no_grasp"
-  /// First choices never lifted, by the hand's contacts on the object: none at the grasp pose
-  /// nor after the squeeze (the hand missed it), some at the grasp pose but none after the
-  /// squeeze (pushed out of reach), links without the thumb after the squeeze (nothing opposed
-  /// the fingers), links with the thumb (a grip that did not hold). A record stored before the
-  /// grasp pose's contacts were recorded, with nothing touching after the squeeze, is counted
-  /// apart (never_lifted_no_contact_unsplit), neither missed nor pushed.
+  /// First choices never lifted, by the hand's contacts on the object and how far it moved.
+  /// With nothing touching after the squeeze: knocked away during the approach (the object moved
+  /// more than kKnockedAwayMm before the grasp pose), knocked away by the squeeze (it moved more
+  /// than that while the fingers closed), or missed (it moved less: never touched). Records
+  /// stored before the displacements were recorded (session 16) split these by the grasp pose's
+  /// contacts instead: none (never_lifted_untouched_at_grasp) or some (never_lifted_pushed, out
+  /// of reach after the squeeze); records stored before those were recorded (session 15) are
+  /// counted apart (never_lifted_no_contact_unsplit).
+  /// With links touching after the squeeze: without the thumb (nothing opposed the fingers), or
+  /// with it (a grip that did not hold).
   int never_lifted_missed = 0, never_lifted_pushed = 0, never_lifted_no_thumb = 0, never_lifted_with_thumb = 0;
-  int never_lifted_no_contact_unsplit = 0;
+  int never_lifted_knocked_approach = 0, never_lifted_knocked_squeeze = 0;
+  int never_lifted_untouched_at_grasp = 0, never_lifted_no_contact_unsplit = 0;
+  /// mm: above the 2 ms lag of the recorded positions and the settling's sub-millimetre creep,
+  /// below every object's size; a finger that strikes the 0.1 kg object moves it centimetres.
+  static constexpr double kKnockedAwayMm = 5.0;
   TimeStats query, optimisation, total;                    ///< s, over planned trials
 };
 ConfigSummary summarise(const std::vector<TrialRecord>& records, const std::string& configuration);
