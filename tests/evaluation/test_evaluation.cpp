@@ -240,6 +240,7 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   in.configurations = {rc};
   in.trials_total = rs.size();
   const std::string md = detail::reportMarkdown(in, rs, {s});
+  EXPECT_NE(md.find("(more than 5 mm: knocked away)"), std::string::npos) << md;
   for (const char* row : {"| none after the squeeze, the object never touched (missed) | 1 |",
                           "| none after the squeeze, the object knocked away by the squeeze | 1 |",
                           "| none after the squeeze, the object knocked away during the approach | 0 |",

@@ -132,7 +132,8 @@ std::string reportMarkdown(const ReportInput& in, const std::vector<TrialRecord>
   }
   if (outcomes.count("never_lifted")) {
     md << "\nNever lifted, by the hand's contacts on the object after the squeeze and how far the object moved"
-          " (more than 5 mm: knocked away):\n\n"
+          " (more than "
+       << ConfigSummary::kKnockedAwayMm << " mm: knocked away):\n\n"
        << header("Contacts", in.configurations);
     const std::pair<const char*, int ConfigSummary::*> kinds[] = {
         {"none after the squeeze, the object knocked away during the approach", &ConfigSummary::never_lifted_knocked_approach},
