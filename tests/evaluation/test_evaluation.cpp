@@ -252,6 +252,16 @@ TEST(EvaluationRecords, JsonRoundTripAndSummary) {
   EXPECT_EQ(j.at("summaries").at("c").at("never_lifted_contacts").at("pushed_out"), 0);
   // The session-15 rows appear only when such records are there.
   EXPECT_EQ(md.find("stored before the displacements were recorded"), std::string::npos) << md;
+  // ... and when they are, each older kind gets its row.
+  ConfigSummary old = s;
+  old.never_lifted_untouched_at_grasp = 2;
+  old.never_lifted_pushed = 3;
+  old.never_lifted_no_contact_unsplit = 4;
+  const std::string md_old = detail::reportMarkdown(in, rs, {old});
+  for (const char* row : {"| none after the squeeze, none at the grasp pose (stored before the displacements were recorded) | 2 |",
+                          "| none after the squeeze, some at the grasp pose (stored before the displacements were recorded) | 3 |",
+                          "| none after the squeeze (stored before the grasp pose's contacts were recorded) | 4 |"})
+    EXPECT_NE(md_old.find(row), std::string::npos) << row << "\n" << md_old;
 }
 
 // A tiny run end to end: a cylinder and an unreadable mesh, reduced planner, shortened hold.

@@ -146,23 +146,20 @@ std::string reportMarkdown(const ReportInput& in, const std::vector<TrialRecord>
       for (const auto& s : sums) c.push_back(std::to_string(s.*field));
       md << row(label, c);
     }
-    // Records from session 15 kept by --resume: split by the grasp pose's contacts only.
+    // Records kept by --resume from older sessions, rows only where there are any: from session
+    // 15 (split by the grasp pose's contacts alone) and from before it (not split).
     const std::pair<const char*, int ConfigSummary::*> legacy[] = {
         {"none after the squeeze, none at the grasp pose (stored before the displacements were recorded)",
          &ConfigSummary::never_lifted_untouched_at_grasp},
         {"none after the squeeze, some at the grasp pose (stored before the displacements were recorded)",
-         &ConfigSummary::never_lifted_pushed}};
+         &ConfigSummary::never_lifted_pushed},
+        {"none after the squeeze (stored before the grasp pose's contacts were recorded)",
+         &ConfigSummary::never_lifted_no_contact_unsplit}};
     for (const auto& [label, field] : legacy) {
       if (std::none_of(sums.begin(), sums.end(), [f = field](const ConfigSummary& s) { return s.*f > 0; })) continue;
       c.clear();
       for (const auto& s : sums) c.push_back(std::to_string(s.*field));
       md << row(label, c);
-    }
-    // Records from before session 15 kept by --resume: their grasp pose's contacts are unknown.
-    if (std::any_of(sums.begin(), sums.end(), [](const ConfigSummary& s) { return s.never_lifted_no_contact_unsplit > 0; })) {
-      c.clear();
-      for (const auto& s : sums) c.push_back(std::to_string(s.never_lifted_no_contact_unsplit));
-      md << row("none after the squeeze (stored before the grasp pose's contacts were recorded)", c);
     }
   }
 
