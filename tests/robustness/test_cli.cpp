@@ -249,3 +249,38 @@ TEST(Cli, BenchScalingComparesThreadsOnTheSamePlan) {
   EXPECT_GT(j.at("ratio_of_medians").get<double>(), 0.0);
   EXPECT_EQ(runCli({"bench", "--scaling", "--sweep"}).exit_code, 2);
 }
+
+// `score`: the saved grasps evaluated again by each expert of a graph. With the graph that
+// planned them it gives back the terms the plan wrote (the same scene from the same seed); with
+// the enclosure config it adds the enclosure expert's column, within [-weight, 0].
+TEST(Cli, ScoreGivesBackThePlansTermsAndAddsAnExpert) {
+  const std::string d = freshDir("score");
+  ASSERT_EQ(runCli(planArgs(d + "/g.json")).exit_code, 0);
+  std::vector<std::string> a{"-q", "score", "--grasps", d + "/g.json", "--top", "5", "--json"};
+  for (const auto& s : quickPlanArgs()) a.push_back(s);
+  const RunResult r = runCli(a);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto plan = nlohmann::json::parse(readText(d + "/g.json")).at("grasps");
+  const auto scores = nlohmann::json::parse(r.output).at("scores");
+  ASSERT_EQ(scores.size(), std::min<std::size_t>(5, plan.size()));
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    const auto& e = scores[i].at("experts");
+    const auto& t = plan[i].at("terms");
+    EXPECT_NEAR(e.at("contact").get<double>(), t.at("contact").get<double>(), 1e-9) << i;
+    EXPECT_NEAR(e.at("configuration").get<double>(), t.at("configuration").get<double>(), 1e-9) << i;
+    EXPECT_NEAR(e.at("collision").get<double>(), t.at("collision").get<double>(), 1e-9) << i;
+  }
+  std::vector<std::string> b{"-q", "score", "--grasps", d + "/g.json", "--json", "--config",
+                             std::string(POEGRASP_SOURCE_DIR) + "/docs/configs/clearance-enclosure.yaml"};
+  const RunResult rb = runCli(b);
+  ASSERT_EQ(rb.exit_code, 0) << rb.output;
+  const auto j = nlohmann::json::parse(rb.output);
+  EXPECT_EQ(j.at("terms").at("enclosure"), "collision");
+  for (const auto& s : j.at("scores")) {
+    const double v = s.at("experts").at("enclosure").get<double>();
+    EXPECT_LE(v, 0.0);
+    EXPECT_GE(v, -60.0);
+  }
+  EXPECT_TRUE(isInputError(runCli({"score", "--grasps", d + "/none.json"}), {d + "/none.json"}));
+  EXPECT_TRUE(isInputError(runCli({"score", "--grasps", d + "/g.json", "--model", d + "/none.json"}), {d + "/none.json"}));
+}

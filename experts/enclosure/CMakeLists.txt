@@ -1,0 +1,1 @@
+poegrasp_add_plugin(enclosure_expert SOURCES enclosure_expert.cpp plugin.cpp)

@@ -1,0 +1,207 @@
+#include "enclosure_expert.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "poegrasp/core/error.hpp"
+#include "poegrasp/inference/approach.hpp"
+
+namespace poegrasp::experts {
+
+void EnclosureExpertOptions::validate() const {
+  if (!(weight >= 0 && weight <= 1e4)) throw InputError("enclosure expert 'weight': must be in [0, 1e4]");
+  if (!(squeeze_factor >= 0 && squeeze_factor <= 10)) throw InputError("enclosure expert 'squeeze_factor': must be in [0, 10]");
+  if (sweep_steps < 1 || sweep_steps > 100) throw InputError("enclosure expert 'sweep_steps': must be in [1, 100]");
+  if (!(contact_distance >= 0 && contact_distance <= 0.05))
+    throw InputError("enclosure expert 'contact_distance': must be in [0, 0.05] m");
+  if (!(cell >= 1e-4 && cell <= 0.05)) throw InputError("enclosure expert 'cell': must be in [1e-4, 0.05] m");
+  if (!(search_radius > 0 && search_radius <= 0.05)) throw InputError("enclosure expert 'search_radius': must be in (0, 0.05] m");
+}
+
+EnclosureExpert::EnclosureExpert(EnclosureExpertOptions options) : options_(options) { options_.validate(); }
+
+namespace {
+
+// The feature nearest each cell's centre (within the search radius of it), or -1: one lookup per
+// test point instead of a search. That is the nearest feature to within half a cell's diagonal,
+// enough to tell on which side of the seen surface a point is at the cell's scale.
+class CellNearest {
+ public:
+  CellNearest(const std::vector<SurfaceFeature>& f, double cell, double radius) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& x : f) lo = lo.cwiseMin(x.p), hi = hi.cwiseMax(x.p);
+    if (f.empty()) lo = hi = Vec3::Zero();
+    lo_ = lo - Vec3::Constant(radius);
+    const Vec3 extent = (hi - lo) + Vec3::Constant(2.0 * radius);
+    // At most ~8 million cells (32 MB of ids): a cloud larger than a table top gets coarser cells.
+    cell = std::max(cell, std::cbrt(extent.prod() / 8.0e6));
+    inv_ = 1.0 / cell;
+    for (int a = 0; a < 3; ++a) n_[a] = std::max<long>(1, static_cast<long>(std::ceil(extent[a] * inv_)));
+    id_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), -1);
+    std::vector<float> best(id_.size(), std::numeric_limits<float>::infinity());
+    const long reach = static_cast<long>(std::ceil(radius * inv_));
+    const double r2 = radius * radius;
+    // Features in index order, strictly nearer wins: one grid whatever the thread count.
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const Vec3 u = (f[i].p - lo_) * inv_;
+      const long ci = static_cast<long>(u.x()), cj = static_cast<long>(u.y()), ck = static_cast<long>(u.z());
+      for (long x = std::max(0L, ci - reach); x <= std::min(n_[0] - 1, ci + reach); ++x)
+        for (long y = std::max(0L, cj - reach); y <= std::min(n_[1] - 1, cj + reach); ++y)
+          for (long z = std::max(0L, ck - reach); z <= std::min(n_[2] - 1, ck + reach); ++z) {
+            const Vec3 c = lo_ + cell * Vec3(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5, static_cast<double>(z) + 0.5);
+            const double d2 = (c - f[i].p).squaredNorm();
+            if (d2 > r2) continue;
+            const std::size_t k = static_cast<std::size_t>((x * n_[1] + y) * n_[2] + z);
+            if (static_cast<float>(d2) < best[k]) best[k] = static_cast<float>(d2), id_[k] = static_cast<std::int32_t>(i);
+          }
+    }
+  }
+  /// The feature nearest x's cell, or -1 (none within the radius, or outside the grid).
+  int at(const Vec3& x) const {
+    const Vec3 u = (x - lo_) * inv_;
+    if (!(u.x() >= 0 && u.y() >= 0 && u.z() >= 0)) return -1;
+    const long i = static_cast<long>(u.x()), j = static_cast<long>(u.y()), k = static_cast<long>(u.z());
+    if (i >= n_[0] || j >= n_[1] || k >= n_[2]) return -1;
+    return id_[static_cast<std::size_t>((i * n_[1] + j) * n_[2] + k)];
+  }
+
+ private:
+  Vec3 lo_;
+  double inv_ = 1.0;
+  long n_[3] = {1, 1, 1};
+  std::vector<std::int32_t> id_;
+};
+
+class PreparedEnclosure : public PreparedExpert {
+ public:
+  PreparedEnclosure(const PlanningScene& scene, const EnclosureExpertOptions& o)
+      : scene_(scene), o_(o), grid_(scene.features.features, o.cell, o.search_radius) {
+    const HandDescription& hd = scene.hand->description();
+    const std::size_t links = static_cast<std::size_t>(hd.numLinks());
+    points_.resize(links);
+    path_joints_.resize(links);
+    for (std::size_t l = 0; l < links; ++l) {
+      // Test points: vertices and face centroids (a face pressed flat on the surface touches
+      // between its corners).
+      for (const auto& piece : hd.links[l].collision) {
+        for (const Vec3& v : piece.vertices) points_[l].push_back(v);
+        for (const auto& t : piece.triangles)
+          points_[l].push_back((piece.vertices[static_cast<std::size_t>(t[0])] + piece.vertices[static_cast<std::size_t>(t[1])] +
+                                piece.vertices[static_cast<std::size_t>(t[2])]) /
+                               3.0);
+      }
+      // The joints between the link and the root: the squeeze moves the link if it moves one.
+      for (int c = static_cast<int>(l); c >= 0; c = hd.links[static_cast<std::size_t>(c)].parent_link)
+        if (hd.links[static_cast<std::size_t>(c)].parent_joint >= 0) path_joints_[l].push_back(hd.links[static_cast<std::size_t>(c)].parent_joint);
+    }
+    for (const auto& type : scene.model->types) {
+      pregrasp_.push_back(waypointOffset(type, 0));
+      std::vector<int> want;
+      for (const auto& cm : type.contacts)
+        if (cm.link() >= 0 && static_cast<std::size_t>(cm.link()) < links && !points_[static_cast<std::size_t>(cm.link())].empty())
+          want.push_back(cm.link());
+      // A type without contact models: every link with geometry.
+      if (want.empty())
+        for (std::size_t l = 0; l < links; ++l)
+          if (!points_[l].empty()) want.push_back(static_cast<int>(l));
+      type_links_.push_back(std::move(want));
+    }
+  }
+
+  void evaluate(const ExpertBatch& b, double* out) const override {
+    Scratch s;
+    for (std::size_t k = 0; k < b.size; ++k) out[k] = -o_.weight * squeeze(b.grasps[k], b.link_poses + k * points_.size(), s, nullptr);
+  }
+  double upperBound(int) const override { return 0.0; }
+
+  struct Scratch {
+    std::vector<Pose> poses;
+    std::vector<char> touched, moved;
+  };
+
+  // The cost c of one candidate (the header's); `d`, if given, receives what touched.
+  double squeeze(const Grasp& g, const Pose* grasp_poses, Scratch& s, EnclosureDetail* d) const {
+    const Hand& hand = *scene_.hand;
+    const std::size_t links = points_.size();
+    s.touched.assign(links, 0);
+    s.moved.assign(links, 0);
+    // The squeeze target of evaluation.md, as hands/mujoco_driver computes it.
+    const PathOffset& pre = pregrasp_[static_cast<std::size_t>(g.type)];
+    const Eigen::VectorXd q_pre = pre.at_grasp ? g.joints : hand.clampAndCouple(g.joints + pre.joints);
+    const Eigen::VectorXd dq = hand.clampAndCouple(g.joints + o_.squeeze_factor * (g.joints - q_pre)) - g.joints;
+    for (std::size_t l = 0; l < links; ++l)
+      for (int j : path_joints_[l]) s.moved[l] |= std::abs(dq[j]) > 1e-9;
+    // A link touches if a test point is within `limit` above the seen surface or behind it.
+    auto touches = [&](const Pose& pose, std::size_t l, double limit) {
+      for (const Vec3& local : points_[l]) {
+        const Vec3 x = pose.transform(local);
+        const int f = grid_.at(x);
+        if (f < 0) continue;
+        const SurfaceFeature& sf = scene_.features.features[static_cast<std::size_t>(f)];
+        if ((x - sf.p).dot(sf.normal()) <= limit) return true;
+      }
+      return false;
+    };
+    bool open = false;
+    for (std::size_t l = 0; l < links; ++l) {
+      if (points_[l].empty()) continue;
+      s.touched[l] = touches(grasp_poses[l], l, o_.contact_distance);
+      open |= s.moved[l] && !s.touched[l];
+    }
+    // The sweep: a link that crosses the surface stops there (it touches); the others go on.
+    for (int step = 1; open && step <= o_.sweep_steps; ++step) {
+      const double t = static_cast<double>(step) / o_.sweep_steps;
+      hand.forwardKinematics(g.wrist, hand.clampAndCouple(g.joints + t * dq), s.poses);
+      open = false;
+      for (std::size_t l = 0; l < links; ++l) {
+        if (points_[l].empty() || !s.moved[l] || s.touched[l]) continue;
+        s.touched[l] = touches(s.poses[l], l, 0.0);
+        open |= !s.touched[l];
+      }
+    }
+    const std::vector<int>& want = type_links_[static_cast<std::size_t>(g.type)];
+    int hit = 0;
+    for (int l : want) hit += s.touched[static_cast<std::size_t>(l)];
+    const double c = 1.0 - static_cast<double>(hit) / static_cast<double>(std::max<std::size_t>(1, want.size()));
+    if (d) {
+      d->cost = c;
+      d->wanted = static_cast<int>(want.size());
+      d->wanted_touching = hit;
+      d->touching.clear();
+      for (std::size_t l = 0; l < links; ++l)
+        if (s.touched[l]) d->touching.push_back(static_cast<int>(l));
+    }
+    return c;
+  }
+
+ private:
+  const PlanningScene& scene_;
+  EnclosureExpertOptions o_;
+  CellNearest grid_;
+  std::vector<std::vector<Vec3>> points_;      // [link] test points in the link frame
+  std::vector<std::vector<int>> path_joints_;  // [link] joints between it and the root
+  std::vector<PathOffset> pregrasp_;           // [type] the approach's start
+  std::vector<std::vector<int>> type_links_;   // [type] T: the links with a contact model
+};
+
+}  // namespace
+
+EnclosureDetail enclosureDetail(const PreparedExpert& prepared, const Grasp& g, const Pose* link_poses) {
+  const auto* p = dynamic_cast<const PreparedEnclosure*>(&prepared);
+  if (!p) throw InputError("enclosureDetail: not a prepared enclosure expert");
+  PreparedEnclosure::Scratch s;
+  EnclosureDetail d;
+  p->squeeze(g, link_poses, s, &d);
+  return d;
+}
+
+std::shared_ptr<const PreparedExpert> EnclosureExpert::prepare(const PlanningScene& scene) const {
+  if (!scene.hand || !scene.model) throw InputError("enclosure expert: the scene has no hand or model");
+  if (static_cast<std::size_t>(scene.numTypes()) != scene.model->types.size())
+    throw InputError("enclosure expert: the scene's query densities do not match the model's grasp types");
+  return std::make_shared<PreparedEnclosure>(scene, options_);
+}
+
+}  // namespace poegrasp::experts
