@@ -47,6 +47,7 @@ void setupExecute(CLI::App& root) {
     std::vector<std::string> overrides;
     std::size_t rank = 1;
     bool json = false, no_disturbance = false;
+    std::vector<double> shift;
   };
   auto a = std::make_shared<Args>();
   c->add_option("--grasps", a->grasps, "Grasps file (poegrasp plan)");
@@ -60,6 +61,10 @@ void setupExecute(CLI::App& root) {
   c->add_option("--set", a->overrides, "Override a driver parameter: driver.params.KEY=VALUE (repeatable)");
   c->add_flag("--json", a->json, "Print the verdict as JSON");
   c->add_flag("--no-disturbance", a->no_disturbance, "Skip the disturbance test");
+  c->add_option("--shift", a->shift,
+                "Move the whole planned path by DX,DY,DZ (m, world frame): how far a grasp's verdict holds under a placement error")
+      ->delimiter(',')
+      ->expected(3);
   c->callback([a] {
     if (a->grasps.empty() == a->demo.empty()) throw InputError("execute: give exactly one of --grasps FILE or --demo FILE");
     const int sources = !a->object_dir.empty() + !a->procedural.empty() + !a->mesh.empty();
@@ -112,6 +117,11 @@ void setupExecute(CLI::App& root) {
     ExecutionRequest req;
     req.approach = planned.approach;
     if (req.approach.empty()) req.approach = {Waypoint{planned.grasp.wrist, planned.grasp.joints}};
+    if (!a->shift.empty()) {
+      const Vec3 d(a->shift[0], a->shift[1], a->shift[2]);
+      if (!d.allFinite() || d.norm() > 0.5) throw InputError("--shift: must be finite and at most 0.5 m long");
+      for (Waypoint& w : req.approach) w.wrist.p += d;
+    }
     req.object = object;
     // The world pose the grasps were planned in: the scan's (sidecar) if known, else the
     // mesh as given, lowered onto the table (placeOnTable with yaw 0, as `poegrasp scan`).

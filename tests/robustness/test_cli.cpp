@@ -284,3 +284,23 @@ TEST(Cli, ScoreGivesBackThePlansTermsAndAddsAnExpert) {
   EXPECT_TRUE(isInputError(runCli({"score", "--grasps", d + "/none.json"}), {d + "/none.json"}));
   EXPECT_TRUE(isInputError(runCli({"score", "--grasps", d + "/g.json", "--model", d + "/none.json"}), {d + "/none.json"}));
 }
+
+// `execute --shift`: the whole planned path moved rigidly. The shipped tube demonstration lifts
+// its tube as taught; 10 cm higher it closes on air and is never lifted. A shift longer than
+// 0.5 m or with other than three numbers is refused.
+TEST(Cli, ExecuteShiftMovesTheWholePath) {
+  const std::string demo = std::string(POEGRASP_SOURCE_DIR) + "/hands/dlr_hit2/demonstrations/power_tube.yaml";
+  auto verdict = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a{"-q", "execute", "--demo", demo, "--json", "--no-disturbance"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const RunResult r = runCli(a);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(r.output);
+  };
+  EXPECT_TRUE(verdict({}).at("success").get<bool>());
+  const auto up = verdict({"--shift", "0,0,0.1"});
+  EXPECT_FALSE(up.at("success").get<bool>());
+  EXPECT_EQ(up.at("outcome").get<std::string>(), "never_lifted");
+  EXPECT_TRUE(isInputError(runCli({"execute", "--demo", demo, "--shift", "0.6,0,0"}), {"--shift"}));
+  EXPECT_EQ(runCli({"execute", "--demo", demo, "--shift", "0.1,0"}).exit_code, 2);
+}
