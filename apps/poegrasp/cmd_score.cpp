@@ -59,14 +59,17 @@ void setupScore(CLI::App& root) {
   c->add_option("--grasps", a->grasps, "Grasps file (poegrasp plan)")->required();
   c->add_option("--model", a->model, "Model file (default: the one the grasps file names)");
   c->add_option("--cloud", a->cloud, "Point cloud (default: the one the grasps file names)");
-  c->add_option("--preset", a->preset, "Table 1 parameterisation whose experts score: one-view or seven-views");
+  auto* preset = c->add_option("--preset", a->preset,
+                               "Table 1 parameterisation whose experts score: one-view or seven-views (default: the grasps "
+                               "file's preset, else one-view)");
   c->add_option("--config", a->config, "Config graph file (replaces the preset)");
   c->add_option("--set", a->overrides, "Override a parameter: NAME.params.KEY=VALUE (repeatable)");
   c->add_option("--planner", a->planner, "Name of the planner component in the graph");
   c->add_option("--top", a->top, "Grasps scored, best first (0: all)");
   c->add_flag("--json", a->json, "Print the scores as JSON");
-  c->callback([a] {
+  c->callback([a, preset] {
     const GraspsFile file = loadGrasps(a->grasps);
+    if (a->config.empty() && preset->count() == 0 && !file.preset.empty()) a->preset = file.preset;
     const std::string model_path = a->model.empty() ? file.model_path : a->model;
     const std::string cloud_path = a->cloud.empty() ? file.cloud_path : a->cloud;
     if (model_path.empty()) throw InputError(a->grasps + ": names no model file; give --model");

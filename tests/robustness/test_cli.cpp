@@ -281,6 +281,26 @@ TEST(Cli, ScoreGivesBackThePlansTermsAndAddsAnExpert) {
     EXPECT_LE(v, 0.0);
     EXPECT_GE(v, -60.0);
   }
+  // Without --preset or --config, the grasps file's own preset: a seven-views plan (K_Q 2000, not
+  // overridden here) is scored with the seven-views experts, whose contact terms one-view's
+  // K_Q 5000 would not give back.
+  const std::vector<std::string> quick7{"--set", "planner.params.initial_candidates=300", "--set", "annealing.params.steps=30"};
+  std::vector<std::string> p7{"plan", "--model", fixture().model, "--cloud", fixture().cloud, "--out", d + "/g7.json",
+                              "--threads", "1", "--preset", "seven-views"};
+  p7.insert(p7.end(), quick7.begin(), quick7.end());
+  ASSERT_EQ(runCli(p7).exit_code, 0);
+  std::vector<std::string> c7{"-q", "score", "--grasps", d + "/g7.json", "--top", "3", "--json"};
+  c7.insert(c7.end(), quick7.begin(), quick7.end());
+  const RunResult r7 = runCli(c7);
+  ASSERT_EQ(r7.exit_code, 0) << r7.output;
+  const auto plan7 = nlohmann::json::parse(readText(d + "/g7.json")).at("grasps");
+  const auto scores7 = nlohmann::json::parse(r7.output).at("scores");
+  ASSERT_FALSE(scores7.empty());
+  for (std::size_t i = 0; i < scores7.size(); ++i)
+    EXPECT_NEAR(scores7[i].at("experts").at("contact").get<double>(), plan7[i].at("terms").at("contact").get<double>(), 1e-9) << i;
+  c7.insert(c7.end(), {"--preset", "one-view", "--set", "annealing.params.selection_steps=[1, 10]"});
+  const auto other = nlohmann::json::parse(runCli(c7).output).at("scores");
+  EXPECT_NE(other[0].at("experts").at("contact").get<double>(), plan7[0].at("terms").at("contact").get<double>());
   EXPECT_TRUE(isInputError(runCli({"score", "--grasps", d + "/none.json"}), {d + "/none.json"}));
   EXPECT_TRUE(isInputError(runCli({"score", "--grasps", d + "/g.json", "--model", d + "/none.json"}), {d + "/none.json"}));
 }
