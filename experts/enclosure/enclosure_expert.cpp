@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "poegrasp/core/error.hpp"
+#include "poegrasp/core/parallel.hpp"
 #include "poegrasp/inference/approach.hpp"
 
 namespace poegrasp::experts {
@@ -29,7 +30,7 @@ namespace {
 // enough to tell on which side of the seen surface a point is at the cell's scale.
 class CellNearest {
  public:
-  CellNearest(const std::vector<SurfaceFeature>& f, double cell, double radius) {
+  CellNearest(const std::vector<SurfaceFeature>& f, double cell, double radius, int threads) {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const auto& x : f) lo = lo.cwiseMin(x.p), hi = hi.cwiseMax(x.p);
     if (f.empty()) lo = hi = Vec3::Zero();
@@ -43,20 +44,33 @@ class CellNearest {
     std::vector<float> best(id_.size(), std::numeric_limits<float>::infinity());
     const long reach = static_cast<long>(std::ceil(radius * inv_));
     const double r2 = radius * radius;
-    // Features in index order, strictly nearer wins: one grid whatever the thread count.
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const Vec3 u = (f[i].p - lo_) * inv_;
-      const long ci = static_cast<long>(u.x()), cj = static_cast<long>(u.y()), ck = static_cast<long>(u.z());
-      for (long x = std::max(0L, ci - reach); x <= std::min(n_[0] - 1, ci + reach); ++x)
-        for (long y = std::max(0L, cj - reach); y <= std::min(n_[1] - 1, cj + reach); ++y)
-          for (long z = std::max(0L, ck - reach); z <= std::min(n_[2] - 1, ck + reach); ++z) {
-            const Vec3 c = lo_ + cell * Vec3(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5, static_cast<double>(z) + 0.5);
-            const double d2 = (c - f[i].p).squaredNorm();
-            if (d2 > r2) continue;
-            const std::size_t k = static_cast<std::size_t>((x * n_[1] + y) * n_[2] + z);
-            if (static_cast<float>(d2) < best[k]) best[k] = static_cast<float>(d2), id_[k] = static_cast<std::int32_t>(i);
-          }
-    }
+    auto cellOf = [&](const Vec3& p, int a) { return std::clamp(static_cast<long>((p[a] - lo_[a]) * inv_), 0L, n_[a] - 1); };
+    // The features by their cell's x index, in index order.
+    std::vector<std::vector<std::int32_t>> by_x(static_cast<std::size_t>(n_[0]));
+    for (std::size_t i = 0; i < f.size(); ++i) by_x[static_cast<std::size_t>(cellOf(f[i].p, 0))].push_back(static_cast<std::int32_t>(i));
+    // Slabs of x cells in parallel: a slab takes the features within reach of it, in index
+    // order, and writes its own cells only. Each cell sees its features in the same order as one
+    // pass over all of them (strictly nearer wins), so the grid is the same for any thread count.
+    parallelBlocks(static_cast<std::size_t>(std::max(1, threads)), static_cast<std::size_t>(n_[0]), 4, [&](std::size_t b0, std::size_t b1) {
+      const long x0 = static_cast<long>(b0), x1 = static_cast<long>(b1) - 1;
+      std::vector<std::int32_t> ids;
+      for (long x = std::max(0L, x0 - reach); x <= std::min(n_[0] - 1, x1 + reach); ++x)
+        ids.insert(ids.end(), by_x[static_cast<std::size_t>(x)].begin(), by_x[static_cast<std::size_t>(x)].end());
+      std::sort(ids.begin(), ids.end());
+      for (std::int32_t i : ids) {
+        const Vec3& p = f[static_cast<std::size_t>(i)].p;
+        const long ci = cellOf(p, 0), cj = cellOf(p, 1), ck = cellOf(p, 2);
+        for (long x = std::max(x0, ci - reach); x <= std::min(x1, ci + reach); ++x)
+          for (long y = std::max(0L, cj - reach); y <= std::min(n_[1] - 1, cj + reach); ++y)
+            for (long z = std::max(0L, ck - reach); z <= std::min(n_[2] - 1, ck + reach); ++z) {
+              const Vec3 c = lo_ + cell * Vec3(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5, static_cast<double>(z) + 0.5);
+              const double d2 = (c - p).squaredNorm();
+              if (d2 > r2) continue;
+              const std::size_t k = static_cast<std::size_t>((x * n_[1] + y) * n_[2] + z);
+              if (static_cast<float>(d2) < best[k]) best[k] = static_cast<float>(d2), id_[k] = i;
+            }
+      }
+    });
   }
   /// The feature nearest x's cell, or -1 (none within the radius, or outside the grid).
   int at(const Vec3& x) const {
@@ -77,7 +91,7 @@ class CellNearest {
 class PreparedEnclosure : public PreparedExpert {
  public:
   PreparedEnclosure(const PlanningScene& scene, const EnclosureExpertOptions& o)
-      : scene_(scene), o_(o), grid_(scene.features.features, o.cell, o.search_radius) {
+      : scene_(scene), o_(o), grid_(scene.features.features, o.cell, o.search_radius, scene.threads) {
     const HandDescription& hd = scene.hand->description();
     const std::size_t links = static_cast<std::size_t>(hd.numLinks());
     points_.resize(links);

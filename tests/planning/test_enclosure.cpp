@@ -42,9 +42,10 @@ struct Scene {
     g.joints = hand->clampAndCouple(demo.grasp().joints);
     return g;
   }
-  double cost(const experts::EnclosureExpertOptions& o, const Grasp& g, experts::EnclosureDetail* d = nullptr) const {
+  double cost(const experts::EnclosureExpertOptions& o, const Grasp& g, experts::EnclosureDetail* d = nullptr,
+              const PlanningScene* other = nullptr) const {
     const experts::EnclosureExpert e(o);
-    const auto prepared = e.prepare(scene);
+    const auto prepared = e.prepare(other ? *other : scene);
     std::vector<Pose> poses;
     hand->forwardKinematics(g.wrist, g.joints, poses);
     double v = 1.0;
@@ -107,6 +108,20 @@ TEST(Enclosure, TheSqueezeSweepFindsTheClosingLinks) {
   const double still = s.cost(o, s.taught());
   std::printf("c with the sweep %.3f, at the grasp pose only %.3f\n", swept, still);
   EXPECT_LT(swept, still);
+}
+
+// The nearest-point grid is built in slabs on the scene's threads: the same grid, so the same
+// values, on 1 and 3 threads (the details compared link by link).
+TEST(Enclosure, SameValuesWhateverTheThreadCount) {
+  const Scene& s = sceneOf("power_tube");
+  PlanningScene three = s.scene;
+  three.threads = 3;
+  const experts::EnclosureExpertOptions o;
+  for (const Vec3& d : std::vector<Vec3>{Vec3::Zero(), kSideways[0], kSideways[1], kSideways[2], kSideways[3], Vec3(0, 0, 0.01)}) {
+    experts::EnclosureDetail a, b;
+    EXPECT_EQ(s.cost(o, s.taught(d), &a), s.cost(o, s.taught(d), &b, &three));
+    EXPECT_EQ(a.touching, b.touching);
+  }
 }
 
 // Selection stage: the collision term (W, at selection steps); annealing stage: Eq. 23 through
