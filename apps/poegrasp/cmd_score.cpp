@@ -11,7 +11,6 @@
 #include "poegrasp/cloud/cloud_checks.hpp"
 #include "poegrasp/cloud/cloud_io.hpp"
 #include "poegrasp/core/error.hpp"
-#include "poegrasp/core/log.hpp"
 #include "poegrasp/inference/plan_session.hpp"
 
 namespace poegrasp::app {

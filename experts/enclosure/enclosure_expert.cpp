@@ -141,9 +141,9 @@ class PreparedEnclosure : public PreparedExpert {
     const std::size_t links = points_.size();
     s.touched.assign(links, 0);
     s.moved.assign(links, 0);
-    // The squeeze target of evaluation.md, as hands/mujoco_driver computes it.
-    const PathOffset& pre = pregrasp_[static_cast<std::size_t>(g.type)];
-    const Eigen::VectorXd q_pre = pre.at_grasp ? g.joints : hand.clampAndCouple(g.joints + pre.joints);
+    // The squeeze target of evaluation.md, as hands/mujoco_driver computes it from the
+    // transferred approach's start.
+    const Eigen::VectorXd q_pre = applyPathOffset(hand, g, pregrasp_[static_cast<std::size_t>(g.type)]).joints;
     const Eigen::VectorXd dq = hand.clampAndCouple(g.joints + o_.squeeze_factor * (g.joints - q_pre)) - g.joints;
     for (std::size_t l = 0; l < links; ++l)
       for (int j : path_joints_[l]) s.moved[l] |= std::abs(dq[j]) > 1e-9;
