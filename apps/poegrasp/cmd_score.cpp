@@ -1,6 +1,8 @@
 // poegrasp score: the saved grasps of a plan, evaluated by every expert of a config graph, one
 // column per expert. Compares experts on the same grasps (an expert added, a weight changed)
-// without planning again.
+// without planning again. With --links, also each contact link's query density value log Q_i
+// (Eq. 21) at the grasp, and whether it is at the density's floor (no kernel within the cut-off):
+// which links a grasp places on matching surface and which it leaves off.
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include "poegrasp/cloud/cloud_io.hpp"
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/inference/plan_session.hpp"
+#include "poegrasp/inference/query_density.hpp"
 
 namespace poegrasp::app {
 namespace {
@@ -52,7 +55,7 @@ void setupScore(CLI::App& root) {
     std::string grasps, model, cloud, preset = "one-view", config, planner = "planner";
     std::vector<std::string> overrides;
     std::size_t top = 10;
-    bool json = false;
+    bool json = false, links = false;
   };
   auto a = std::make_shared<Args>();
   c->add_option("--grasps", a->grasps, "Grasps file (poegrasp plan)")->required();
@@ -66,6 +69,9 @@ void setupScore(CLI::App& root) {
   c->add_option("--planner", a->planner, "Name of the planner component in the graph");
   c->add_option("--top", a->top, "Grasps scored, best first (0: all)");
   c->add_flag("--json", a->json, "Print the scores as JSON");
+  c->add_flag("--links", a->links,
+              "Also each contact link's log Q_i (Eq. 21) at the grasp, and whether it is at the floor (no kernel within the "
+              "cut-off)");
   c->callback([a, preset] {
     const GraspsFile file = loadGrasps(a->grasps);
     if (a->config.empty() && preset->count() == 0 && !file.preset.empty()) a->preset = file.preset;
@@ -127,6 +133,23 @@ void setupScore(CLI::App& root) {
       }
       if (!a->json) std::printf("\n");
       row["experts"] = values;
+      if (a->links) {
+        // The exact search, as the contact expert's default (no cap, no weighting by match): the
+        // values sum, in this order, to its column.
+        const auto& dens = scene.densities[static_cast<std::size_t>(p.grasp.type)];
+        const auto& links = planner.hand().description().links;
+        nlohmann::json per = nlohmann::json::array();
+        if (!a->json) std::printf("      ");
+        for (const QueryDensity& q : dens) {
+          const double v = q.logDensity(poses[static_cast<std::size_t>(q.link())]);
+          const bool floor = v <= q.floorLog();
+          const std::string& name = links[static_cast<std::size_t>(q.link())].name;
+          per.push_back({{"link", name}, {"log_q", v}, {"floor", q.floorLog()}, {"at_floor", floor}});
+          if (!a->json) std::printf(" %s %.2f%s", name.c_str(), v, floor ? " (floor)" : "");
+        }
+        if (!a->json) std::printf("\n");
+        row["links"] = per;
+      }
       rows.push_back(row);
     }
     if (a->json) {

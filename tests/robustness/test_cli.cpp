@@ -270,6 +270,30 @@ TEST(Cli, ScoreGivesBackThePlansTermsAndAddsAnExpert) {
     EXPECT_NEAR(e.at("configuration").get<double>(), t.at("configuration").get<double>(), 1e-9) << i;
     EXPECT_NEAR(e.at("collision").get<double>(), t.at("collision").get<double>(), 1e-9) << i;
   }
+  // --links: each contact link's log Q_i. With the default contact expert (exact search, no
+  // weighting by match) they sum to its column; kernels of peak 1 with weights summing to 1 keep
+  // each at or below 0, and the floor bounds it from below.
+  std::vector<std::string> al = a;
+  al.push_back("--links");
+  const RunResult rl = runCli(al);
+  ASSERT_EQ(rl.exit_code, 0) << rl.output;
+  int at_floor = 0, links = 0;
+  const auto scored = nlohmann::json::parse(rl.output);  // kept: the loop reads into it
+  for (const auto& s : scored.at("scores")) {
+    double sum = 0.0;
+    ASSERT_FALSE(s.at("links").empty());
+    for (const auto& l : s.at("links")) {
+      const double v = l.at("log_q").get<double>(), f = l.at("floor").get<double>();
+      EXPECT_LE(v, 0.0);
+      EXPECT_GE(v, f);
+      EXPECT_EQ(l.at("at_floor").get<bool>(), v <= f);
+      at_floor += l.at("at_floor").get<bool>();
+      ++links;
+      sum += v;
+    }
+    EXPECT_NEAR(sum, s.at("experts").at("contact").get<double>(), 1e-9);
+  }
+  EXPECT_LT(at_floor, links);  // the best grasps place some links on matching surface
   std::vector<std::string> b{"-q", "score", "--grasps", d + "/g.json", "--json", "--config",
                              std::string(POEGRASP_SOURCE_DIR) + "/docs/configs/clearance-enclosure.yaml"};
   const RunResult rb = runCli(b);
