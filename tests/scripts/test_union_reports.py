@@ -15,9 +15,13 @@ def rec(obj, seed, config, first, either):
 
 
 def write(d, name, views, records):
+    # The configurations as `poegrasp evaluate` describes them: its ablation rows say so.
+    names = sorted({r["configuration"] for r in records})
+    configs = [{"name": n, "description": "ablation: seeds without optimisation" if n == "no-optimisation"
+                else "config graph %s.yaml" % n} for n in names]
     os.makedirs(os.path.join(d, name))
     with open(os.path.join(d, name, "report.json"), "w") as f:
-        json.dump({"views": views, "records": records}, f)
+        json.dump({"views": views, "configurations": configs, "records": records}, f)
     return os.path.join(d, name)
 
 
@@ -40,7 +44,7 @@ def main():
         b = write(d, "B", 7, [rec("a", 1, "y", False, False), rec("b", 1, "y", False, True),
                               rec("c", 1, "y", False, False), rec("d", 1, "y", False, False),
                               rec("c", 1, "no-optimisation", True, True)])
-        one = write(d, "C", 1, [rec("a", 1, "z", True, True)])
+        one = write(d, "C", 1, [rec("a", 1, "z", True, True), rec("b", 1, "friction-test", True, True)])
         out = os.path.join(d, "u.json")
         r = run(a, b, one, "--json", out)
         check(r.returncode == 0, "exit 0 on good reports: %s" % r.stderr)
@@ -50,7 +54,8 @@ def main():
         check(u["7"]["either_union"] == 2, "7 views: 1st-or-2nd union 2, got %s" % u["7"]["either_union"])
         check(u["7"]["per_object"]["d"] == [], "object d lifts nowhere")
         check(len(u["7"]["runs"]) == 2, "the ablation row is left out by default")
-        check(u["1"]["first_union"] == 1 and u["1"]["trials"] == 1, "the 1-view report is its own condition")
+        check(u["1"]["first_union"] == 2 and u["1"]["trials"] == 2,
+              "the 1-view report is its own condition, and a configuration named like an ablation is kept")
         r = run(a, b, "--ablations", "--views", "7", "--json", out)
         u = json.load(open(out))
         check(r.returncode == 0 and "1" not in u, "--views 7 keeps only the 7-view reports")
