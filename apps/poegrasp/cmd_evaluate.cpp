@@ -25,7 +25,7 @@ void setupEvaluate(CLI::App& root) {
   auto* c = root.add_subcommand("evaluate", "Benchmark: scan, plan and execute every object; write a report (docs/evaluation.md)");
   struct Args {
     std::vector<std::string> objects, configs, overrides;
-    int views = 0, seeds = 1, threads = 0, workers = 0;
+    int views = 0, seeds = 1, first_seed = 1, threads = 0, workers = 0;
     std::string model, out, hand, driver = "mujoco_driver";
     bool resume = false, ablations = false, no_ablations = false, no_pictures = false, save_grasps = false;
   };
@@ -34,7 +34,11 @@ void setupEvaluate(CLI::App& root) {
                 "Object directories, directories of them (expanded), or bare mesh files (.stl/.obj/.ply)")
       ->required();
   c->add_option("--views", a->views, "Condition: 1 or 7 camera views (presets one-view / seven-views)")->required();
-  c->add_option("--seeds", a->seeds, "Seeds 1..N per object")->check(CLI::Range(1, 1000));
+  c->add_option("--seeds", a->seeds, "N seeds per object: 1..N, or FIRST..FIRST+N-1 with --first-seed")
+      ->check(CLI::Range(1, 1000));
+  c->add_option("--first-seed", a->first_seed,
+                "The first seed (default 1): a trial depends only on its seed and object, so runs can be split or extended")
+      ->check(CLI::Range(1, 1000000));
   c->add_option("--model", a->model, "Model file (default: learn the shipped demonstrations into REPORT_DIR/model.json)");
   c->add_option("--config", a->configs, "NAME=GRAPH.yaml: a planner configuration to run side by side (repeatable)");
   c->add_option("--set", a->overrides,
@@ -57,6 +61,7 @@ void setupEvaluate(CLI::App& root) {
     o.objects = a->objects;
     o.views = a->views;
     o.seeds = a->seeds;
+    o.first_seed = a->first_seed;
     o.model_path = a->model;
     std::vector<std::pair<std::string, std::string>> user;
     for (const auto& s : a->configs) user.push_back(eval::parseConfigArgument(s));
@@ -73,6 +78,7 @@ void setupEvaluate(CLI::App& root) {
     o.command_line = "poegrasp evaluate";
     for (const auto& s : a->objects) o.command_line += " --objects " + quoteArg(s);
     o.command_line += " --views " + std::to_string(a->views) + " --seeds " + std::to_string(a->seeds);
+    if (a->first_seed != 1) o.command_line += " --first-seed " + std::to_string(a->first_seed);
     if (!a->model.empty()) o.command_line += " --model " + quoteArg(a->model);
     for (const auto& s : a->configs) o.command_line += " --config " + quoteArg(s);
     for (const auto& s : a->overrides) o.command_line += " --set " + quoteArg(s);

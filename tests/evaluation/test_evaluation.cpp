@@ -369,6 +369,32 @@ TEST(EvaluationRun, ReportsFailsOneObjectAndResumes) {
   EXPECT_EQ(changed.records.size(), 4u);
   EXPECT_EQ(readFile((fs::path(o.out_dir) / "results.jsonl.previous-1").string()), store);
 
+  // --first-seed: a run of seed 2 alone, then seeds 1-2 resumed in the same directory. The
+  // seed-2 trials are kept (a trial depends on its seed and object only: the stored yaw matches
+  // the one seed 2 gives in the longer run), so only seed 1 runs.
+  {
+    EvalOptions split = o;
+    split.configurations.resize(1);
+    split.resume = false;
+    split.first_seed = 2;
+    split.seeds = 1;
+    split.save_grasps = false;
+    split.pictures = false;
+    split.out_dir = (d / "split").string();
+    const EvalResult second = runEvaluation(split, host);
+    ASSERT_EQ(second.records.size(), 2u);
+    for (const TrialRecord& t : second.records) EXPECT_EQ(t.seed, 2u);
+    EXPECT_NE(readFile(second.report_md).find("seeds: 2..2"), std::string::npos);
+    split.first_seed = 1;
+    split.seeds = 2;
+    split.resume = true;
+    const EvalResult both = runEvaluation(split, host);
+    EXPECT_EQ(both.trials_run, 2u);
+    EXPECT_EQ(both.records.size(), 4u);
+    split.first_seed = 0;
+    EXPECT_THROW(split.validate(), InputError);
+  }
+
   // Ctrl-C before the first object: nothing runs, the (empty) report is still written, marked
   // incomplete, and the caller learns that the run was interrupted.
   interrupt::request();

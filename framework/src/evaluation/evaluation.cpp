@@ -140,6 +140,8 @@ std::vector<EvalConfiguration> makeConfigurations(int views, const std::vector<s
 void EvalOptions::validate() const {
   conditionPreset(views);
   if (seeds < 1 || seeds > 1000) throw InputError("--seeds " + std::to_string(seeds) + ": expected 1 to 1000");
+  if (first_seed < 1 || first_seed > 1000000)
+    throw InputError("--first-seed " + std::to_string(first_seed) + ": expected 1 to 1000000");
   if (out_dir.empty()) throw InputError("evaluate: --out REPORT_DIR is required");
   if (configurations.empty()) throw InputError("evaluate: no configuration to run");
   if (threads && (*threads < 1 || *threads > 256)) throw InputError("--threads: expected 1 to 256");

@@ -69,7 +69,8 @@ std::string reportMarkdown(const ReportInput& in, const std::vector<TrialRecord>
        << (in.interrupted ? " (interrupted)" : "") << ".** Run the same command with `--resume` to finish it.\n\n";
   md << "- Command: `" << o.command_line << "`\n";
   md << "- poegrasp version: " << POEGRASP_VERSION << "\n";
-  md << "- Views: " << o.views << "; seeds: 1.." << o.seeds << "; objects: " << in.objects.size()
+  md << "- Views: " << o.views << "; seeds: " << o.first_seed << ".." << (o.first_seed + o.seeds - 1)
+     << "; objects: " << in.objects.size()
      << "; configurations: " << in.configurations.size() << "; trials: " << in.trials_total << "\n";
   md << "- Model: " << in.model_path << (in.model_learned ? " (learned from the shipped demonstrations by this run)" : "")
      << "\n";

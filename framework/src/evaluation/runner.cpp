@@ -361,7 +361,7 @@ EvalResult runEvaluation(const EvalOptions& o, const PluginHost& host) {
     writeFileAtomic((fs::path(o.out_dir) / pc.resolved.driver_file).string(), pc.resolved.driver_yaml);
     configs.push_back(std::move(pc));
   }
-  for (int s = 1; s <= o.seeds; ++s) report.seeds.push_back(static_cast<std::uint64_t>(s));
+  for (int s = o.first_seed; s < o.first_seed + o.seeds; ++s) report.seeds.push_back(static_cast<std::uint64_t>(s));
   report.trials_total = objects.size() * report.seeds.size() * configs.size();
   for (const auto& pc : configs) report.configurations.push_back(pc.resolved);
 
@@ -404,7 +404,8 @@ EvalResult runEvaluation(const EvalOptions& o, const PluginHost& host) {
         continue;
       for (std::size_t c = 0; c < configs.size(); ++c)
         if (configs[c].resolved.request.name == r.configuration && configs[c].resolved.hash == r.config_hash &&
-            r.seed >= 1 && r.seed <= static_cast<std::uint64_t>(o.seeds) &&
+            r.seed >= static_cast<std::uint64_t>(o.first_seed) &&
+            r.seed < static_cast<std::uint64_t>(o.first_seed) + static_cast<std::uint64_t>(o.seeds) &&
             std::abs(trialSeeds(r.seed, r.object_index).yaw - r.yaw) < 1e-9) {
           store.put({r.object_index, r.seed, c}, r, false);
           ++kept;

@@ -65,7 +65,10 @@ std::pair<std::string, std::string> parseConfigArgument(const std::string& argum
 struct EvalOptions {
   std::vector<std::string> objects;  ///< --objects entries (see expandObjects)
   int views = 1;                     ///< 1 or 7
-  int seeds = 1;                     ///< seeds 1..seeds, [1, 1000]
+  int seeds = 1;                     ///< how many seeds: first_seed .. first_seed + seeds - 1, [1, 1000]
+  /// The first seed, [1, 1000000]: a run can be split, or extended by seeds 4-6 without repeating
+  /// 1-3 (a trial's yaw, scan and plan depend only on its seed and object, never on the others).
+  int first_seed = 1;
   std::string model_path;            ///< empty: <out_dir>/model.json, learned from the shipped demonstrations if absent
   std::vector<EvalConfiguration> configurations;  ///< at least one (makeConfigurations)
   std::optional<int> threads;        ///< planner threads (default: the config's)
