@@ -94,6 +94,24 @@ class PreparedContact : public PreparedExpert {
   double upperBound(int type) const override { return rest_[static_cast<std::size_t>(type)][0]; }
   bool prunes() const override { return true; }
   void evaluateAbove(const ExpertBatch& b, const double* floors, double* out) const override { run(b, out, false, floors); }
+  // The bounded search's value is an approximation whose gradient is not that of any sum the
+  // search defines, so it is left out.
+  bool differentiable() const override { return leaves_ == 0; }
+  // The sum over links of offset_i + log Q_i (Eq. 21 per link): each link's gradient from its
+  // density, over the kernels of the neighbour list the value was just computed with.
+  void addGradient(const ExpertBatch& b, LinkGradient* link_grad, double*) const override {
+    if (leaves_ != 0) throw InternalError("contact expert: no gradient with the bounded search (max_leaves > 0)");
+    const auto& dens = scene_.densities[static_cast<std::size_t>(b.type)];
+    ContactCache* cache = static_cast<ContactCache*>(b.cache);
+    for (std::size_t i = 0; i < dens.size(); ++i) {
+      const std::size_t link = static_cast<std::size_t>(dens[i].link());
+      const QueryDensity::Neighbourhood* hood = cache ? &cache->slot(b.first_slot, b.type)[i] : nullptr;
+      Vec3 dp, dw;
+      dens[i].logDensityGradient(b.link_poses[link], cap_, hood, dp, dw);
+      link_grad[link].position += dp;
+      link_grad[link].rotation += dw;
+    }
+  }
   std::unique_ptr<ExpertCache> makeCache(std::size_t slots) const override {
     if (reach_ <= 0.0 || cap_ != 0 || leaves_ != 0) return nullptr;  // lists serve the exact, uncapped search
     return std::make_unique<ContactCache>(slots, static_cast<std::size_t>(scene_.maxDensities()), budget_);

@@ -6,6 +6,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "poegrasp/core/error.hpp"
 
@@ -53,6 +56,48 @@ struct Residual {
   }
 };
 
+// The same residual with the Jacobian from the experts' analytic gradient: r = sqrt(2 (m - v)),
+// dr/dx = -(dv/dx) / r (0 where r = 0: the start's margin keeps r > 0 near the start).
+class AnalyticResidual : public ceres::CostFunction {
+ public:
+  AnalyticResidual(Residual* r, int n) : r_(r) {
+    set_num_residuals(1);
+    mutable_parameter_block_sizes()->push_back(n);
+  }
+  bool Evaluate(double const* const* x, double* residual, double** jacobians) const override {
+    Residual& d = *r_;
+    try {
+      Grasp g = d.param->apply(x[0]);
+      double v;
+      if (jacobians && jacobians[0]) {
+        v = d.objective->likelihoodGradient(g, d.cache, world_);
+        dx_.resize(static_cast<std::size_t>(d.param->size()));
+        d.param->gradient(x[0], world_, dx_.data());
+      } else {
+        v = logLikelihoodOf(*d.objective, g, d.cache);
+      }
+      ++d.evaluations;
+      if (!std::isfinite(v)) return false;
+      if (v > d.best) {
+        d.best = v;
+        d.best_grasp = g;
+      }
+      const double r = std::sqrt(2.0 * std::max(0.0, d.m - v));
+      residual[0] = r;
+      if (jacobians && jacobians[0])
+        for (std::size_t i = 0; i < dx_.size(); ++i) jacobians[0][i] = r > 0 ? -dx_[i] / r : 0.0;
+      return true;
+    } catch (...) {
+      if (!d.error) d.error = std::current_exception();
+      return false;
+    }
+  }
+
+ private:
+  std::unique_ptr<Residual> r_;  // owns it: the numeric path's cost function owns its functor too
+  mutable std::vector<double> world_, dx_;
+};
+
 }  // namespace
 
 OptimiserReport CeresRefinement::optimise(const Objective& objective, std::vector<Grasp>& grasps, std::uint64_t) const {
@@ -60,6 +105,7 @@ OptimiserReport CeresRefinement::optimise(const Objective& objective, std::vecto
   OptimiserReport report;
   report.name = "ceres_refinement";
   report.candidates_in = grasps.size();
+  if (options_.analytic) requireGradient(objective, "ceres refinement 'derivatives': analytic", "use derivatives: numeric");
   const std::vector<std::size_t> order = refinementOrder(objective, grasps, options_.max_candidates);
   std::atomic<std::size_t> evaluations{0};
   const Hand& hand = *objective.scene().hand;
@@ -76,11 +122,17 @@ OptimiserReport CeresRefinement::optimise(const Objective& objective, std::vecto
       residual->m = g.log_likelihood + options_.margin;
       residual->best = g.log_likelihood;
       residual->best_grasp = g;
-      ceres::NumericDiffOptions nd;
-      nd.relative_step_size = options_.relative_step;
-      auto* cost = new ceres::DynamicNumericDiffCostFunction<Residual, ceres::CENTRAL>(residual, ceres::TAKE_OWNERSHIP, nd);
-      cost->AddParameterBlock(param.size());
-      cost->SetNumResiduals(1);
+      ceres::CostFunction* cost = nullptr;
+      if (options_.analytic) {
+        cost = new AnalyticResidual(residual, param.size());
+      } else {
+        ceres::NumericDiffOptions nd;
+        nd.relative_step_size = options_.relative_step;
+        auto* numeric = new ceres::DynamicNumericDiffCostFunction<Residual, ceres::CENTRAL>(residual, ceres::TAKE_OWNERSHIP, nd);
+        numeric->AddParameterBlock(param.size());
+        numeric->SetNumResiduals(1);
+        cost = numeric;
+      }
       ceres::Problem problem;
       problem.AddResidualBlock(cost, nullptr, x.data());
       for (int i = 0; i < param.size(); ++i) {

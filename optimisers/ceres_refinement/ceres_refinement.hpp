@@ -1,6 +1,8 @@
 // Local refinement of each candidate with Ceres: the negative log product of experts (Eq. 23) as
-// a residual, r(x) = sqrt(2 (M - log L(x))), minimised with a trust-region method and numeric
-// (central) derivatives. M is the start's log L plus a margin, so r stays real where it matters.
+// a residual, r(x) = sqrt(2 (M - log L(x))), minimised with a trust-region method, with numeric
+// (central) derivatives or the experts' analytic gradient (dr/dx = -(d log L/dx) / r;
+// Objective::likelihoodGradient). M is the start's log L plus a margin, so r stays real where it
+// matters.
 #pragma once
 #include "../local/local_refinement.hpp"
 #include "poegrasp/optimiser/optimiser.hpp"
@@ -12,6 +14,9 @@ struct CeresRefinementOptions {
   int max_candidates = 0;    ///< refine only the best N by Eq. 23 (0: all)
   double margin = 100.0;     ///< M - log L(start), (0, 1e6]
   double relative_step = 1e-4;  ///< numeric differentiation step, (0, 0.1]
+  /// The Jacobian: central differences (2n + 1 evaluations of Eq. 23 per iteration) or the
+  /// analytic gradient (one evaluation and its gradient, about three evaluations' cost).
+  bool analytic = false;
   LocalBounds bounds;
   void validate() const;
 };

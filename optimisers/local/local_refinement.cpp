@@ -1,8 +1,11 @@
 #include "local_refinement.hpp"
 
 #include <algorithm>
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+
+#include "poegrasp/core/error.hpp"
 
 namespace poegrasp::optimisers {
 
@@ -47,6 +50,36 @@ Grasp LocalParameterisation::apply(const double* x) const {
   return g;
 }
 
+void LocalParameterisation::gradient(const double* x, const std::vector<double>& full, double* dx) const {
+  for (int i = 0; i < 3; ++i) dx[i] = full[static_cast<std::size_t>(i)];
+  // R(x) = exp([w]x) R0; exp([w + e]x) = exp([J_l(w) e]x) exp([w]x) to first order, so
+  // df/dw = J_l(w)^T df/dw_world, J_l(w) = I + (1 - cos t) / t^2 W + (t - sin t) / t^3 W^2.
+  const Vec3 w(x[3], x[4], x[5]);
+  const Vec3 gw(full[3], full[4], full[5]);
+  const double t = w.norm();
+  Eigen::Matrix3d W;
+  W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+  if (t > 1e-8) J += (1 - std::cos(t)) / (t * t) * W + (t - std::sin(t)) / (t * t * t) * W * W;
+  else J += 0.5 * W + W * W / 6.0;
+  const Vec3 g = J.transpose() * gw;
+  for (int i = 0; i < 3; ++i) dx[3 + i] = g[i];
+  const auto& joints = hand_.description().joints;
+  Eigen::VectorXd q = start_.joints;
+  for (std::size_t k = 0; k < independent_.size(); ++k) q[independent_[k]] = x[6 + k];
+  for (std::size_t k = 0; k < independent_.size(); ++k) {
+    const int i = independent_[k];
+    double d = full[6 + static_cast<std::size_t>(i)];
+    for (int j = 0; j < static_cast<int>(joints.size()); ++j) {
+      const HandJoint& J2 = joints[static_cast<std::size_t>(j)];
+      if (J2.mimic_of != i) continue;
+      const double v = J2.multiplier * q[i] + J2.offset;
+      if (v > J2.lower && v < J2.upper) d += J2.multiplier * full[6 + static_cast<std::size_t>(j)];
+    }
+    dx[6 + k] = d;
+  }
+}
+
 std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector<Grasp>& grasps, int max_candidates) {
   objective.evaluateLikelihood(grasps);
   std::vector<std::size_t> order(grasps.size());
@@ -56,6 +89,14 @@ std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector
   if (max_candidates > 0 && order.size() > static_cast<std::size_t>(max_candidates))
     order.resize(static_cast<std::size_t>(max_candidates));
   return order;
+}
+
+void requireGradient(const Objective& objective, const std::string& what, const std::string& instead) {
+  std::vector<std::string> missing;
+  if (objective.differentiable(&missing)) return;
+  std::string list;
+  for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+  throw InputError(what + " needs the gradient of every expert of Eq. 23, and these give none: " + list + " (" + instead + ")");
 }
 
 double logLikelihoodOf(const Objective& objective, Grasp& g, Objective::Cache* cache) {

@@ -3,6 +3,7 @@
 // bounds; f(x) = log L^g (Eq. 23) of the moved grasp. Each candidate is refined independently
 // (in parallel), so results do not depend on the thread count.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "poegrasp/inference/objective.hpp"
@@ -22,6 +23,11 @@ class LocalParameterisation {
   const std::vector<double>& upper() const { return upper_; }
   std::vector<double> start() const;  ///< x of the starting grasp
   Grasp apply(const double* x) const; ///< the grasp at x (joints clamped and coupled)
+  /// d f / dx at x from Objective::likelihoodGradient's gradient at apply(x): the wrist's
+  /// position entries as they are, its rotation through the left Jacobian of exp at x's
+  /// rotation vector, and each independent joint's entry plus its mimics' (times their
+  /// multipliers, where the mimic is not held at a limit). dx has size() entries.
+  void gradient(const double* x, const std::vector<double>& full, double* dx) const;
 
  private:
   const Hand& hand_;
@@ -34,6 +40,9 @@ class LocalParameterisation {
 /// best `max_candidates` (> 0), best first (ties keep their order).
 std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector<Grasp>& grasps, int max_candidates);
 
+/// Throws InputError unless every expert of Eq. 23 gives a gradient: "<what> needs the gradient
+/// of every expert of Eq. 23, and these give none: <names> (<instead>)".
+void requireGradient(const Objective& objective, const std::string& what, const std::string& instead);
 /// log L (Eq. 23) of one grasp, through the objective's experts; with a cache (one slot, kept
 /// for all the evaluations of one refinement: the contact expert's neighbour lists), the same
 /// value, faster.

@@ -12,8 +12,9 @@
 namespace poegrasp::optimisers {
 
 void NloptRefinementOptions::validate() const {
-  if (algorithm != "bobyqa" && algorithm != "cobyla" && algorithm != "neldermead" && algorithm != "sbplx")
-    throw InputError("nlopt refinement 'algorithm': '" + algorithm + "' is not one of bobyqa, cobyla, neldermead, sbplx");
+  if (algorithm != "bobyqa" && algorithm != "cobyla" && algorithm != "neldermead" && algorithm != "sbplx" && !usesGradient())
+    throw InputError("nlopt refinement 'algorithm': '" + algorithm +
+                     "' is not one of bobyqa, cobyla, neldermead, sbplx, lbfgs, slsqp, mma, ccsaq");
   if (max_evaluations < 1 || max_evaluations > 1000000) throw InputError("nlopt refinement 'max_evaluations': must be in [1, 1e6]");
   if (max_candidates < 0) throw InputError("nlopt refinement 'max_candidates': must be >= 0");
   if (!(xtol > 0)) throw InputError("nlopt refinement 'xtol': must be > 0");
@@ -21,6 +22,10 @@ void NloptRefinementOptions::validate() const {
     throw InputError("nlopt refinement 'initial_step_*': must be >= 0 (0: NLopt's default)");
   if (variables != "all" && variables != "wrist" && variables != "joints")
     throw InputError("nlopt refinement 'variables': '" + variables + "' is not one of all, wrist, joints");
+}
+
+bool NloptRefinementOptions::usesGradient() const {
+  return algorithm == "lbfgs" || algorithm == "slsqp" || algorithm == "mma" || algorithm == "ccsaq";
 }
 
 NloptRefinement::NloptRefinement(NloptRefinementOptions options) : options_(std::move(options)) { options_.validate(); }
@@ -31,6 +36,10 @@ nlopt::algorithm algorithmOf(const std::string& name) {
   if (name == "cobyla") return nlopt::LN_COBYLA;
   if (name == "neldermead") return nlopt::LN_NELDERMEAD;
   if (name == "sbplx") return nlopt::LN_SBPLX;
+  if (name == "lbfgs") return nlopt::LD_LBFGS;
+  if (name == "slsqp") return nlopt::LD_SLSQP;
+  if (name == "mma") return nlopt::LD_MMA;
+  if (name == "ccsaq") return nlopt::LD_CCSAQ;
   return nlopt::LN_BOBYQA;
 }
 
@@ -40,6 +49,7 @@ struct CallbackData {
   nlopt::opt* opt = nullptr;
   Objective::Cache* cache = nullptr;  // one slot: this candidate's probes
   std::vector<double> full;           // the parameterisation's x; NLopt moves full[moved[i]]
+  std::vector<double> world, dx;      // gradients: Objective::likelihoodGradient's, then in x
   const std::vector<std::size_t>* moved = nullptr;
   std::size_t evaluations = 0;
   double best = -1e300;
@@ -50,12 +60,19 @@ struct CallbackData {
 // NLopt's C callback: no exception may cross it; a failure stops the run and is rethrown after.
 double callback(unsigned n, const double* x, double* grad, void* data) {
   (void)n;
-  (void)grad;  // derivative-free algorithms only
   auto* d = static_cast<CallbackData*>(data);
   try {
     for (std::size_t i = 0; i < d->moved->size(); ++i) d->full[(*d->moved)[i]] = x[i];
     Grasp g = d->param->apply(d->full.data());
-    const double v = logLikelihoodOf(*d->objective, g, d->cache);
+    double v;
+    if (grad) {  // a gradient algorithm: the value and its gradient in one pass
+      v = d->objective->likelihoodGradient(g, d->cache, d->world);
+      d->dx.resize(d->full.size());
+      d->param->gradient(d->full.data(), d->world, d->dx.data());
+      for (std::size_t i = 0; i < d->moved->size(); ++i) grad[i] = std::isfinite(v) ? d->dx[(*d->moved)[i]] : 0.0;
+    } else {
+      v = logLikelihoodOf(*d->objective, g, d->cache);
+    }
     ++d->evaluations;
     if (v > d->best) {
       d->best = v;
@@ -76,6 +93,9 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
   OptimiserReport report;
   report.name = "nlopt_refinement";
   report.candidates_in = grasps.size();
+  if (options_.usesGradient())
+    requireGradient(objective, "nlopt refinement 'algorithm': " + options_.algorithm,
+                    "use a derivative-free algorithm: bobyqa, cobyla, neldermead, sbplx");
   const std::vector<std::size_t> order = refinementOrder(objective, grasps, options_.max_candidates);
   std::atomic<std::size_t> evaluations{0};
   const Hand& hand = *objective.scene().hand;
@@ -132,6 +152,11 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
         throw InternalError(std::string("nlopt refinement: ") + err.what());
       } catch (const nlopt::forced_stop&) {
         // Only our callback forces a stop: its error is rethrown below.
+      } catch (const std::runtime_error&) {
+        // NLOPT_FAILURE (a gradient method's line search that finds no ascent where the value
+        // is not smooth: a kernel at the cut-off, a joint at a limit): keep the best point seen,
+        // as for a roundoff stop. Our own errors are not lost: the callback keeps them in
+        // data.error and forces a stop.
       }
       if (data.error) std::rethrow_exception(data.error);
       evaluations += data.evaluations;

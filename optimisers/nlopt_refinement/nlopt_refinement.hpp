@@ -1,4 +1,6 @@
-// Derivative-free local refinement of each candidate with NLopt (BOBYQA by default) on Eq. 23.
+// Local refinement of each candidate with NLopt on Eq. 23: derivative-free (BOBYQA by default,
+// COBYLA, Nelder-Mead, Subplex) or gradient-based with the experts' analytic gradients
+// (L-BFGS, SLSQP, MMA, CCSAQ; Objective::likelihoodGradient).
 #pragma once
 #include <string>
 
@@ -8,7 +10,9 @@
 namespace poegrasp::optimisers {
 
 struct NloptRefinementOptions {
-  std::string algorithm = "bobyqa";  ///< bobyqa | cobyla | neldermead | sbplx
+  std::string algorithm = "bobyqa";  ///< bobyqa | cobyla | neldermead | sbplx | lbfgs | slsqp | mma | ccsaq
+  /// True for the gradient-based algorithms (lbfgs, slsqp, mma, ccsaq).
+  bool usesGradient() const;
   int max_evaluations = 200;         ///< per candidate, [1, 1e6]
   int max_candidates = 0;            ///< refine only the best N by Eq. 23 (0: all)
   double xtol = 1e-5;                ///< relative x tolerance

@@ -5,7 +5,9 @@
 namespace {
 poegrasp::ParamSchema schema() {
   poegrasp::ParamSchema s;
-  s.addString("algorithm", "bobyqa").oneOf({"bobyqa", "cobyla", "neldermead", "sbplx"}).withDoc("NLopt derivative-free algorithm");
+  s.addString("algorithm", "bobyqa")
+      .oneOf({"bobyqa", "cobyla", "neldermead", "sbplx", "lbfgs", "slsqp", "mma", "ccsaq"})
+      .withDoc("NLopt algorithm: derivative-free (bobyqa, cobyla, neldermead, sbplx) or with the experts' analytic gradients (lbfgs, slsqp, mma, ccsaq)");
   s.addInt("max_evaluations", 200).range(1, 1e6).withDoc("evaluations of Eq. 23 per candidate");
   s.addInt("max_candidates", 0).range(0, 1e9).withDoc("refine only the best N candidates (0: all)");
   s.addDouble("xtol", 1e-5).range(1e-12, 1).withDoc("relative tolerance on x");
@@ -34,4 +36,4 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
 }  // namespace
 
 POEGRASP_EXPORT_COMPONENT(nlopt_refinement, poegrasp::ComponentKind::Optimiser,
-                          "derivative-free local refinement of each candidate with NLopt (Eq. 23)", schema, make);
+                          "local refinement of each candidate with NLopt (Eq. 23), derivative-free or with analytic gradients", schema, make);

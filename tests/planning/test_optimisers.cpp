@@ -42,7 +42,7 @@ const Scene& scene() {
 }  // namespace
 
 TEST(Optimisers, LocalRefinementsNeverLoseLikelihood) {
-  for (const std::string name : {"nlopt", "ceres"}) {
+  for (const std::string name : {"nlopt", "ceres", "lbfgs"}) {
     const ComponentGraph g = scene().graph(name);
     const auto planner = g.instantiateAs<Planner>("planner");
     const auto refine = g.instantiateAs<Optimiser>("refine");
@@ -68,7 +68,7 @@ TEST(Optimisers, LocalRefinementsNeverLoseLikelihood) {
 }
 
 TEST(Optimisers, EveryChainRunsFromItsConfig) {
-  for (const std::string name : {"nlopt", "ceres", "sa_nlopt", "sa_ceres", "sa_nlopt_fast"}) {
+  for (const std::string name : {"nlopt", "ceres", "lbfgs", "sa_nlopt", "sa_ceres", "sa_nlopt_fast", "sa_lbfgs_fast"}) {
     const ComponentGraph g = scene().graph(name);
     const auto planner = g.instantiateAs<Planner>("planner");
     const PlanResult r = planner->plan(scene().model, scene().features, 7);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "poegrasp/inference/grasp_io.hpp"
 #include "robust_util.hpp"
 
 using namespace poegrasp::robust;
@@ -260,8 +261,18 @@ TEST(Cli, ScoreGivesBackThePlansTermsAndAddsAnExpert) {
   for (const auto& s : quickPlanArgs()) a.push_back(s);
   const RunResult r = runCli(a);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto plan = nlohmann::json::parse(readText(d + "/g.json")).at("grasps");
+  const auto file = nlohmann::json::parse(readText(d + "/g.json"));
+  const auto plan = file.at("grasps");
   const auto scores = nlohmann::json::parse(r.output).at("scores");
+  // The chain's stages (the one-view preset: simulated annealing alone), read back as written.
+  const auto stages = file.at("timings").at("stages");
+  ASSERT_EQ(stages.size(), 1u);
+  EXPECT_EQ(stages[0].at("optimiser"), "simulated_annealing");
+  EXPECT_GT(stages[0].at("evaluations").get<std::size_t>(), stages[0].at("candidates_in").get<std::size_t>());
+  EXPECT_LE(stages[0].at("seconds").get<double>(), file.at("timings").at("optimisation_s").get<double>());
+  const poegrasp::GraspsFile loaded = poegrasp::loadGrasps(d + "/g.json");
+  ASSERT_EQ(loaded.stages.size(), 1u);
+  EXPECT_EQ(loaded.stages[0].evaluations, stages[0].at("evaluations").get<std::size_t>());
   ASSERT_EQ(scores.size(), std::min<std::size_t>(5, plan.size()));
   for (std::size_t i = 0; i < scores.size(); ++i) {
     const auto& e = scores[i].at("experts");

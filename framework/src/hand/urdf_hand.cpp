@@ -383,6 +383,7 @@ std::shared_ptr<UrdfHand> UrdfHand::fromString(const std::string& xml, const std
     const Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
     if (!(axis.norm() > 1e-12)) throw InputError(source + ": joint '" + j->name + "' has a zero axis");
     J.axis = axis.normalized();
+    J.prismatic = j->type == urdf::Joint::PRISMATIC;
     J.origin = toPose(j->parent_to_joint_origin_transform);
     d.joints.push_back(J);
   }

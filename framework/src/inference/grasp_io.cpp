@@ -46,6 +46,15 @@ std::string graspsToJson(const GraspsFile& f) {
   j["object_pose"] = f.object_pose ? poseJson(*f.object_pose) : json(nullptr);
   j["object"] = f.object_path;
   j["timings"] = {{"query_densities_s", f.seconds_query}, {"optimisation_s", f.seconds_optimisation}, {"total_s", f.seconds_total}};
+  json stages = json::array();
+  for (const OptimiserReport& r : f.stages)
+    stages.push_back({{"optimiser", r.name},
+                      {"seconds", r.seconds},
+                      {"evaluations", r.evaluations},
+                      {"collision_evaluations", r.collision_evaluations},
+                      {"candidates_in", r.candidates_in},
+                      {"candidates_out", r.candidates_out}});
+  j["timings"]["stages"] = stages;
   j["candidates"] = {{"final", f.candidates_final}, {"collision_free", f.candidates_collision_free}, {"returned", f.grasps.size()}};
   j["grasp_types"] = f.type_names;
   j["query_density_weight_sums"] = f.density_weight_sums;
@@ -104,6 +113,16 @@ GraspsFile loadGrasps(const std::string& path) {
     f.seconds_query = j.at("timings").at("query_densities_s");
     f.seconds_optimisation = j.at("timings").at("optimisation_s");
     f.seconds_total = j.at("timings").at("total_s");
+    for (const json& js : j.at("timings").value("stages", json::array())) {
+      OptimiserReport r;
+      r.name = js.at("optimiser").get<std::string>();
+      r.seconds = js.at("seconds").get<double>();
+      r.evaluations = js.at("evaluations").get<std::size_t>();
+      r.collision_evaluations = js.value("collision_evaluations", std::size_t{0});
+      r.candidates_in = js.at("candidates_in").get<std::size_t>();
+      r.candidates_out = js.at("candidates_out").get<std::size_t>();
+      f.stages.push_back(r);
+    }
     f.candidates_final = j.at("candidates").at("final");
     f.candidates_collision_free = j.at("candidates").at("collision_free");
     f.type_names = j.value("grasp_types", std::vector<std::string>{});

@@ -11,6 +11,8 @@
 #include "poegrasp/core/parallel.hpp"
 
 #include <Eigen/Geometry>
+#include <boost/core/demangle.hpp>
+#include <typeinfo>
 
 namespace poegrasp {
 
@@ -33,11 +35,24 @@ Objective::Objective(const PlanningScene& scene, std::vector<std::shared_ptr<con
   for (const auto& e : experts) {
     prepared_.push_back(e->prepare(scene));
     terms_.push_back(e->term());
+    const Expert& ref = *e;
+    names_.push_back(boost::core::demangle(typeid(ref).name()));
   }
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t e = 0; e < prepared_.size(); ++e)
       if (prepared_[e]->prunes() == (pass == 1)) order_.push_back(e);
   const HandDescription& d = scene.hand->description();
+  // Links in topological order: a link is below joint j if its chain of parents reaches j's child.
+  joint_links_.resize(static_cast<std::size_t>(d.numJoints()));
+  for (int j = 0; j < d.numJoints(); ++j) {
+    const int child = d.joints[static_cast<std::size_t>(j)].child_link;
+    for (int l = 0; l < d.numLinks(); ++l)
+      for (int a = l; a >= 0; a = d.links[static_cast<std::size_t>(a)].parent_link)
+        if (a == child) {
+          joint_links_[static_cast<std::size_t>(j)].push_back(l);
+          break;
+        }
+  }
   spheres_.resize(static_cast<std::size_t>(d.numLinks()));
   for (int l = 0; l < d.numLinks(); ++l) {
     Eigen::AlignedBox3d box;
@@ -214,6 +229,69 @@ void Objective::evaluateRange(std::vector<Grasp>& grasps, std::size_t first, std
 }
 
 void Objective::evaluateLikelihood(std::vector<Grasp>& grasps) const { evaluate(grasps, Mode::Likelihood); }
+
+bool Objective::differentiable(std::vector<std::string>* missing) const {
+  bool all = true;
+  for (std::size_t e = 0; e < prepared_.size(); ++e)
+    if (terms_[e] != ExpertTerm::Collision && !prepared_[e]->differentiable()) {
+      all = false;
+      if (missing) missing->push_back(names_[e]);
+    }
+  return all;
+}
+
+double Objective::likelihoodGradient(Grasp& g, Cache* cache, std::vector<double>& grad) const {
+  std::vector<std::string> missing;
+  if (!differentiable(&missing)) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    throw InputError("objective: no gradient of Eq. 23: these experts give none: " + list);
+  }
+  {
+    std::vector<Grasp> one{g};
+    const double ninf = -std::numeric_limits<double>::infinity();
+    if (cache) likelihoodAbove(one, {ninf}, {0}, cache);  // no floor, no table rejection: evaluateLikelihood's values
+    else evaluate(one, Mode::Likelihood);
+    g = one[0];
+  }
+  const Hand& hand = *scene_.hand;
+  const HandDescription& d = hand.description();
+  std::vector<Pose> poses;
+  hand.forwardKinematics(g.wrist, g.joints, poses);
+  std::vector<LinkGradient> links(static_cast<std::size_t>(d.numLinks()));
+  grad.assign(6 + static_cast<std::size_t>(d.numJoints()), 0.0);
+  double* joint_grad = grad.data() + 6;  // the experts' direct joint terms first
+  for (std::size_t e = 0; e < prepared_.size(); ++e) {
+    if (terms_[e] == ExpertTerm::Collision) continue;
+    ExpertBatch batch{g.type, &g, 1, poses.data(), cache ? cache->experts_[e].get() : nullptr, 0};
+    prepared_[e]->addGradient(batch, links.data(), joint_grad);
+  }
+  // Chain rule (Eq. 22). A world twist (dp, dw) of the wrist moves link l by dp + dw x (p_l -
+  // p_wrist) and turns it by dw; a revolute joint j with world axis a through its child link's
+  // origin o moves each link below it by a x (p_l - o) dq and turns it by a dq; a prismatic
+  // one moves them by a dq.
+  Vec3 gp = Vec3::Zero(), gw = Vec3::Zero();
+  for (std::size_t l = 0; l < links.size(); ++l) {
+    gp += links[l].position;
+    gw += links[l].rotation + (poses[l].p - g.wrist.p).cross(links[l].position);
+  }
+  for (int i = 0; i < 3; ++i) {
+    grad[static_cast<std::size_t>(i)] = gp[i];
+    grad[3 + static_cast<std::size_t>(i)] = gw[i];
+  }
+  for (int j = 0; j < d.numJoints(); ++j) {
+    const HandJoint& J = d.joints[static_cast<std::size_t>(j)];
+    const Pose& child = poses[static_cast<std::size_t>(J.child_link)];
+    const Vec3 a = child.q * J.axis;
+    double sum = 0.0;
+    for (int l : joint_links_[static_cast<std::size_t>(j)]) {
+      const LinkGradient& lg = links[static_cast<std::size_t>(l)];
+      sum += J.prismatic ? a.dot(lg.position) : a.dot((poses[static_cast<std::size_t>(l)].p - child.p).cross(lg.position) + lg.rotation);
+    }
+    joint_grad[j] += sum;
+  }
+  return g.log_likelihood;
+}
 void Objective::evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
                                         const std::vector<char>& table_rejects) const {
   likelihoodAbove(grasps, floors, table_rejects, nullptr);

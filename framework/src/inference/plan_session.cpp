@@ -77,6 +77,7 @@ GraspsFile runPlan(const PlanSetup& setup, std::shared_ptr<const ModelFile> mode
   f.seconds_total = result.seconds_total;
   f.candidates_final = result.candidates_final;
   f.candidates_collision_free = result.candidates_collision_free;
+  f.stages = result.stages;
   for (const auto& t : model->types) f.type_names.push_back(t.name);
   f.density_weight_sums = result.density_weight_sums;
   f.grasps = result.grasps;

@@ -145,6 +145,9 @@ PlanResult Planner::plan(std::shared_ptr<const ModelFile> model, const FeatureCl
     interrupt::throwIfRequested();
     stage_seed = stage_seed * 6364136223846793005ULL + 1442695040888963407ULL;
     result.stages.push_back(opt->optimise(objective, grasps, stage_seed));
+    const OptimiserReport& r = result.stages.back();
+    log::info(r.name + ": " + std::to_string(r.seconds) + " s, " + std::to_string(r.evaluations) + " evaluations of Eq. 23, " +
+              std::to_string(r.candidates_in) + " -> " + std::to_string(r.candidates_out) + " candidates");
   }
   // Final ranking (Alg. 2's last line): Eq. 26 with the collision expert.
   objective.evaluateSelection(grasps);

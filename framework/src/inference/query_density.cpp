@@ -730,6 +730,68 @@ double QueryDensity::logDensityReference(const Pose& pose, int cap) const {
   return finish(sum);
 }
 
+// The gradient of Eq. 21's log: with t_j = log w_j - d2_j over the kernels kept and s_j their
+// softmax, d log Q = -sum_j s_j d(d2_j). From a kernel's row (P = 2 a p_j, Q = kappa q_j, c; p
+// relative to origin_): d2 = c + a |x|^2 - P.x - |Q.q|, so d(d2)/dx = 2 a x - P, and for q' =
+// exp(w/2) q (the quaternion of exp([w]x) R), d(Q.q')/dw at w = 0 is
+// (q_w Q_u - Q_w q_u + q_u x Q_u) / 2 (u: the vector parts).
+double QueryDensity::logDensityGradient(const Pose& pose, int cap, const Neighbourhood* hood, Vec3& d_p, Vec3& d_w) const {
+  d_p.setZero();
+  d_w.setZero();
+  const double a = 1.0 / (2.0 * sigma_p_ * sigma_p_);
+  const Vec3 x = pose.p - origin_;
+  const double ax2 = a * x.squaredNorm();
+  const double qw = pose.q.w();
+  const Vec3 qu(pose.q.x(), pose.q.y(), pose.q.z());
+  struct Term {
+    double t, d2;
+    std::uint32_t at;
+  };
+  thread_local std::vector<Term> terms;
+  terms.clear();
+  auto visit = [&](std::uint32_t at) {
+    const double* row = rows_.data() + 8 * static_cast<std::size_t>(at);
+    const double dot = row[3] * qw + row[4] * qu.x() + row[5] * qu.y() + row[6] * qu.z();
+    const double d2 = row[7] + ax2 - (row[0] * x.x() + row[1] * x.y() + row[2] * x.z()) - std::abs(dot);
+    if (d2 <= cutoff_) terms.push_back({lw_[at] - d2, d2, at});
+  };
+  const bool use_hood = cap <= 0 && hood && covers(*hood, pose);
+  if (use_hood) {
+    for (std::uint32_t at : hood->kernels) visit(at);
+  } else {
+    for (std::uint32_t at = 0; at < static_cast<std::uint32_t>(rows_.size() / 8); ++at) visit(at);
+  }
+  if (cap > 0 && terms.size() > static_cast<std::size_t>(cap)) {
+    // logDensity's cap rule: the nearest by d2, ties to the lower kernels() index.
+    std::nth_element(terms.begin(), terms.begin() + cap, terms.end(), [this](const Term& l, const Term& r) {
+      return l.d2 < r.d2 || (l.d2 == r.d2 && order_[l.at] < order_[r.at]);
+    });
+    terms.resize(static_cast<std::size_t>(cap));
+  }
+  if (terms.empty()) return floor_log_;
+  double top = terms[0].t;
+  for (const Term& k : terms) top = std::max(top, k.t);
+  double sum = 0.0;
+  Vec3 gp = Vec3::Zero(), gw = Vec3::Zero();
+  for (const Term& k : terms) {
+    const double s = std::exp(k.t - top);
+    const double* row = rows_.data() + 8 * static_cast<std::size_t>(k.at);
+    const Vec3 P(row[0], row[1], row[2]);
+    const double Qw = row[3];
+    const Vec3 Qu(row[4], row[5], row[6]);
+    const double dot = Qw * qw + Qu.dot(qu);
+    const double sign = dot < 0 ? -1.0 : 1.0;
+    sum += s;
+    gp -= s * (2.0 * a * x - P);
+    gw += s * sign * 0.5 * (qw * Qu - Qw * qu + qu.cross(Qu));  // -d(d2)/dw = +d|Q.q|/dw
+  }
+  const double value = log_norm_ + top + std::log(sum);
+  if (!(value > floor_log_)) return floor_log_;  // finish(): the floor is flat
+  d_p = gp / sum;
+  d_w = gw / sum;
+  return value;
+}
+
 Pose QueryDensity::sample(Rng& rng) const {
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), rng.uniform());
   const std::size_t j = std::min<std::size_t>(static_cast<std::size_t>(it - cumulative_.begin()), poses_.size() - 1);

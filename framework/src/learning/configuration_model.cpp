@@ -209,6 +209,35 @@ double ConfigurationModel::logDensityReference(const Eigen::VectorXd& q) const {
   return logSumExp(terms.data(), terms.size());
 }
 
+double ConfigurationModel::logDensityGradient(const double* q, double* grad) const {
+  const std::size_t d = static_cast<std::size_t>(dimension()), n = kernels_.size();
+  thread_local std::vector<double> terms;
+  terms.resize(n);
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < n; ++j) {
+    const double* k = flat_.data() + j * d;
+    double d2 = 0.0;
+    for (std::size_t i = 0; i < d; ++i) d2 += (q[i] - k[i]) * (q[i] - k[i]);
+    terms[j] = log_w_[j] - inv2s2_ * d2;
+    top = std::max(top, terms[j]);
+  }
+  for (std::size_t i = 0; i < d; ++i) grad[i] = 0.0;
+  if (!std::isfinite(top)) return top;
+  // Terms more than 40 nats below the largest add less than K_C e^-40 (4e-15 for K_C = 1000)
+  // relative to the sum and its gradient: skipped, so only the few near kernels cost an exp.
+  double sum = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (terms[j] < top - 40.0) continue;
+    const double s = std::exp(terms[j] - top);
+    const double* k = flat_.data() + j * d;
+    sum += s;
+    for (std::size_t i = 0; i < d; ++i) grad[i] -= s * (q[i] - k[i]);
+  }
+  const double scale = 2.0 * inv2s2_ / sum;  // 1 / (sigma^2 sum)
+  for (std::size_t i = 0; i < d; ++i) grad[i] *= scale;
+  return log_norm_ + top + std::log(sum);
+}
+
 Eigen::VectorXd ConfigurationModel::sample(Rng& rng) const {
   const double x = rng.uniform();
   const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), x);

@@ -41,6 +41,12 @@ struct ExpertBatch {
   std::size_t first_slot = 0;
 };
 
+/// The gradient of a log value with respect to one link's pose (PreparedExpert::addGradient).
+struct LinkGradient {
+  Vec3 position = Vec3::Zero();  ///< d/dp, 1/m
+  Vec3 rotation = Vec3::Zero();  ///< d/dw of R' = exp([w]x) R (world frame), 1/rad
+};
+
 class PreparedExpert {
  public:
   virtual ~PreparedExpert() = default;
@@ -63,6 +69,21 @@ class PreparedExpert {
   virtual void evaluateAbove(const ExpertBatch& batch, const double* /*floors*/, double* out) const { evaluate(batch, out); }
   /// A cache for `slots` candidate slots (ExpertCache), or none (the default: nothing to keep).
   virtual std::unique_ptr<ExpertCache> makeCache(std::size_t /*slots*/) const { return nullptr; }
+
+  // Gradients, for gradient-based local refinement (optional; docs/optimisers.md).
+  /// True if addGradient() is implemented. An expert that is not differentiable (or whose value
+  /// is an approximation the gradient would not match) keeps the default, false, and gradient
+  /// optimisers refuse a graph that uses it in Eq. 23.
+  virtual bool differentiable() const { return false; }
+  /// Adds the gradient of the log value of candidate 0 of `batch` (batch.size == 1; its cache,
+  /// if any, is the one its value was just computed with, at the same pose) to:
+  ///  - link_grad[l] (numLinks entries): the derivative with respect to a world-frame
+  ///    perturbation of link l's pose, p' = p + dp, R' = exp([dw]x) R, as (d/dp, d/dw);
+  ///  - joint_grad[j] (numJoints entries): the derivative with respect to joint j where the
+  ///    value depends on the joints directly (the configuration model), coupled joints apart.
+  /// The gradient is that of the value evaluate() returns (the same kernels, cut-offs and
+  /// floors), exact up to rounding; where the value is flat (a floor) it is zero.
+  virtual void addGradient(const ExpertBatch& /*batch*/, LinkGradient* /*link_grad*/, double* /*joint_grad*/) const {}
 };
 
 class Expert : public Component {

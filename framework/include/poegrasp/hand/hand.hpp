@@ -23,7 +23,10 @@ struct HandJoint {
   double multiplier = 1.0;
   double offset = 0.0;
   int child_link = -1;  ///< index of the link this joint moves
-  Vec3 axis = Vec3::UnitZ();  ///< in the child link's frame
+  Vec3 axis = Vec3::UnitZ();  ///< in the child link's frame (a unit vector)
+  /// Revolute (false): the child link turns by q about the axis through its own origin.
+  /// Prismatic (true): it moves by q along the axis.
+  bool prismatic = false;
   Pose origin;                ///< parent link frame -> joint frame at q = 0
   int parent_link = -1;
   bool independent() const { return mimic_of < 0; }

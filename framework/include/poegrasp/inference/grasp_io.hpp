@@ -21,6 +21,9 @@ struct GraspsFile {
   std::string object_path;           ///< from the sidecar, when there is one
   double seconds_query = 0, seconds_optimisation = 0, seconds_total = 0;
   std::size_t candidates_final = 0, candidates_collision_free = 0;
+  /// Each optimiser of the chain, in order: its time, evaluations and candidates in and out
+  /// (`timings.stages`; absent from files written before session 21, then empty).
+  std::vector<OptimiserReport> stages;
   std::vector<std::string> type_names;
   /// Raw weight sum of every query density, [type][contact model] (Alg. 1's sum of M_i(r)):
   /// how well the object's curvatures match each contact model.

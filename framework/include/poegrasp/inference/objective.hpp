@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "poegrasp/expert/expert.hpp"
@@ -57,6 +58,18 @@ class Objective {
   /// faster. grasps.size() <= cache.slots(); grasp k uses slot k.
   void evaluateLikelihoodAbove(std::vector<Grasp>& grasps, const std::vector<double>& floors,
                                const std::vector<char>& table_rejects, Cache& cache) const;
+  /// True if every expert of Eq. 23 (the contact and configuration terms) gives a gradient
+  /// (PreparedExpert::differentiable); the names of those that do not go to `missing`, if given.
+  bool differentiable(std::vector<std::string>* missing = nullptr) const;
+  /// Eq. 23 of g, as evaluateLikelihood gives it (through slot 0 of `cache`, if given: the same
+  /// value, faster), filled into g, and its gradient into grad (resized to 6 + numJoints):
+  /// grad[0..3) = d/dp of the wrist position (1/m), grad[3..6) = d/dw for the wrist rotation
+  /// R' = exp([w]x) R (world frame, 1/rad), grad[6 + j] = d/dq_j for every joint j, each joint
+  /// on its own (a caller that moves a joint with its mimics adds their entries, times the
+  /// multipliers). Chain rule through forward kinematics (Eq. 22): each expert gives its
+  /// gradient per link pose (PreparedExpert::addGradient). InputError if an expert of Eq. 23
+  /// is not differentiable.
+  double likelihoodGradient(Grasp& g, Cache* cache, std::vector<double>& grad) const;
   /// Also fills log_collision, table_collision and log_normalised (Eq. 26, with W of Eq. 24-25).
   void evaluateSelection(std::vector<Grasp>& grasps) const;
   /// Same as evaluateSelection but with every expert's brute-force reference.
@@ -106,6 +119,9 @@ class Objective {
   };
   std::vector<LinkSphere> spheres_;
   std::vector<std::shared_ptr<const PreparedExpert>> prepared_;
+  std::vector<std::string> names_;  // the experts' component names, for messages
+  /// joint_links_[j]: the links joint j moves (its child link and every link below it).
+  std::vector<std::vector<int>> joint_links_;
   std::vector<ExpertTerm> terms_;
   /// The experts' evaluation order: those that do not prune first, so that the floors passed to
   /// those that do are as high as the exact terms make them (the same order in every mode).

@@ -103,6 +103,14 @@ class QueryDensity {
   /// same terms, added in the same order (the uncapped search visits the tree left to right).
   double logDensityIn(const Neighbourhood& hood, const Pose& pose) const;
 
+  /// log Q_i(s) as logDensity(s, max_neighbours) gives it, up to rounding, and its gradient
+  /// (for gradient-based refinement): d_p = d log Q / dp, d_w = d log Q / dw for the rotation
+  /// R' = exp([w]x) R(s) (world frame). Over the same kernels as the value: those within the
+  /// cut-off (the max_neighbours nearest of them with a cap), so the gradient is exact wherever
+  /// no kernel sits on the cut-off; at the floor it is zero. Where `hood` (may be null) covers s
+  /// and there is no cap, only its kernels are visited; otherwise every kernel is.
+  double logDensityGradient(const Pose& s, int max_neighbours, const Neighbourhood* hood, Vec3& d_p, Vec3& d_w) const;
+
   /// The value of a kernel of average weight exactly at the cut-off: the finite floor.
   double floorLog() const { return floor_log_; }
   /// An upper bound of logDensity() and logDensityReference() at any pose: the weights sum to 1

@@ -41,6 +41,11 @@ class ConfigurationModel {
   /// The brute-force reference: every kernel, exact log-sum-exp (the original loop).
   double logDensityReference(const Eigen::VectorXd& q) const;
   static constexpr double kPruneLog = 25.0;
+  /// logDensityReference(q) and its gradient d log C / dq into grad[0 .. dimension()) (for
+  /// gradient-based refinement): with s_j the kernels' softmax, -sum_j s_j (q - k_j) / sigma^2.
+  /// Every kernel's distance; the exps of those within 40 nats of the largest term (the others
+  /// change the value and the gradient by less than K_C e^-40 relative).
+  double logDensityGradient(const double* q, double* grad) const;
   /// h_c ~ C: a kernel by weight plus N(0, sigma^2) per joint; the caller clamps and couples.
   Eigen::VectorXd sample(Rng& rng) const;
 

@@ -12,7 +12,7 @@
 
 /// Bumped whenever an interface header, Params/ParamSchema/BuildContext or the export macro changes
 /// in a way that breaks binary compatibility with already built plugins.
-#define POEGRASP_PLUGIN_API_VERSION 7
+#define POEGRASP_PLUGIN_API_VERSION 8
 
 #if defined(__clang__)
 #define POEGRASP_ABI_COMPILER "clang " __clang_version__
