@@ -169,6 +169,31 @@ void queryDensityRealHood(benchmark::State& st, bool gather) {
   st.SetItemsProcessed(static_cast<std::int64_t>(n));
   st.counters["listed"] = listed / count;
 }
+// The gradient of log Q_i (QueryDensity::logDensityGradient, for the gradient-based refinements)
+// over the same neighbour lists and moved poses as queryDensityRealHood/in_hood (reach 10 mm):
+// what a call costs against the value alone.
+void queryDensityRealGradient(benchmark::State& st) {
+  const RealDensities& r = realDensities();
+  const double reach = 0.01, turn = 0.3;
+  std::vector<std::vector<QueryDensity::Neighbourhood>> hoods(r.densities.size());
+  std::vector<std::vector<Pose>> moved(r.densities.size());
+  Rng rng(11);
+  for (std::size_t d = 0; d < r.densities.size(); ++d)
+    for (const Pose& x : r.poses[d]) {
+      hoods[d].emplace_back();
+      r.densities[d].neighbourhood(x, reach, turn, hoods[d].back());
+      moved[d].emplace_back(x.p + 0.5 * reach * rng.unitVector(), (x.q * Quat(Eigen::AngleAxisd(0.15, rng.unitVector()))).normalized());
+    }
+  std::size_t i = 0;
+  Vec3 dp, dw;
+  for (auto _ : st) {
+    const std::size_t d = (i / 64) % r.densities.size();
+    benchmark::DoNotOptimize(r.densities[d].logDensityGradient(moved[d][i & 63], 0, &hoods[d][i & 63], dp, dw));
+    benchmark::DoNotOptimize(dp);
+    ++i;
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(i));
+}
 // The collision expert (Eq. 24-25 with the original's four approach checks) on the seed grasps
 // of the one-view mug scene, all five types (what a selection step evaluates): time per grasp.
 // "grid" is the expert's fast path, "brute_force" its reference (every feature, on every 50th grasp).
@@ -271,6 +296,23 @@ void configuration(benchmark::State& st, bool reference) {
     benchmark::DoNotOptimize(reference ? m.logDensityReference(x) : m.logDensity(x));
   }
 }
+// Its gradient (ConfigurationModel::logDensityGradient) on the same configurations.
+void configurationGradient(benchmark::State& st) {
+  const ConfigurationModel m = configModel();
+  Rng rng(1);
+  std::vector<Eigen::VectorXd> q;
+  for (int i = 0; i < 256; ++i) {
+    Eigen::VectorXd x = m.kernels()[rng.index(1000)];
+    for (int j = 0; j < 20; ++j) x[j] += 0.015 * rng.normal();
+    q.push_back(x);
+  }
+  std::vector<double> g(20);
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(m.logDensityGradient(q[i++ & 255].data(), g.data()));
+    benchmark::DoNotOptimize(g.data());
+  }
+}
 void marginal(benchmark::State& st, bool reference) {
   Rng rng(9);
   std::vector<ContactKernel> ks(static_cast<std::size_t>(st.range(0)));
@@ -342,6 +384,8 @@ BENCHMARK_CAPTURE(collisionExpert, point_sum_brute_force, true, true)->Unit(benc
 BENCHMARK(collisionPrepare)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(configuration, ball_tree, false);
 BENCHMARK_CAPTURE(configuration, brute_force, true);
+BENCHMARK(configurationGradient);
+BENCHMARK(queryDensityRealGradient);
 BENCHMARK_CAPTURE(marginal, fast, false)->Arg(1000);
 BENCHMARK_CAPTURE(marginal, reference, true)->Arg(1000);
 BENCHMARK_CAPTURE(conditional, single_precision, 0)->Arg(1000);

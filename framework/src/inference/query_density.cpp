@@ -748,18 +748,33 @@ double QueryDensity::logDensityGradient(const Pose& pose, int cap, const Neighbo
     std::uint32_t at;
   };
   thread_local std::vector<Term> terms;
+  thread_local std::vector<std::uint32_t> every;  // 0 .. K_Q - 1: the list when there is no hood
   terms.clear();
-  auto visit = [&](std::uint32_t at) {
-    const double* row = rows_.data() + 8 * static_cast<std::size_t>(at);
-    const double dot = row[3] * qw + row[4] * qu.x() + row[5] * qu.y() + row[6] * qu.z();
-    const double d2 = row[7] + ax2 - (row[0] * x.x() + row[1] * x.y() + row[2] * x.z()) - std::abs(dot);
-    if (d2 <= cutoff_) terms.push_back({lw_[at] - d2, d2, at});
-  };
   const bool use_hood = cap <= 0 && hood && covers(*hood, pose);
-  if (use_hood) {
-    for (std::uint32_t at : hood->kernels) visit(at);
-  } else {
-    for (std::uint32_t at = 0; at < static_cast<std::uint32_t>(rows_.size() / 8); ++at) visit(at);
+  const std::uint32_t n = static_cast<std::uint32_t>(rows_.size() / 8);
+  if (!use_hood && every.size() != n) {
+    every.resize(n);
+    for (std::uint32_t j = 0; j < n; ++j) every[j] = j;
+  }
+  const std::uint32_t* list = use_hood ? hood->kernels.data() : every.data();
+  const std::size_t total = use_hood ? hood->kernels.size() : n;
+  // The distances as logDensityIn computes them (the same bits), in chunks: the same kernels
+  // are kept as in the value.
+  const double r[7] = {x.x(), x.y(), x.z(), qw, qu.x(), qu.y(), qu.z()};
+  double d2[kLeafSize];
+#ifdef POEGRASP_X86_DISPATCH
+  static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
+#else
+  constexpr bool avx512 = false, avx2 = false;
+#endif
+  for (std::size_t at = 0; at < total; at += kLeafSize) {
+    const std::uint32_t m = static_cast<std::uint32_t>(std::min<std::size_t>(kLeafSize, total - at));
+    const std::uint32_t* js = list + at;
+    if (avx512) rowDistances512(rows_.data(), js, m, r, ax2, d2);
+    else if (avx2) rowDistances256(rows_.data(), js, m, r, ax2, d2);
+    else rowDistances(rows_.data(), js, 0, m, r, ax2, d2);
+    for (std::uint32_t i = 0; i < m; ++i)
+      if (d2[i] <= cutoff_) terms.push_back({lw_[js[i]] - d2[i], d2[i], js[i]});
   }
   if (cap > 0 && terms.size() > static_cast<std::size_t>(cap)) {
     // logDensity's cap rule: the nearest by d2, ties to the lower kernels() index.
