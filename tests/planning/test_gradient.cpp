@@ -228,3 +228,29 @@ TEST(Gradient, CeresAnalyticJacobianRefines) {
   }
   EXPECT_LT(3 * evaluations[1], evaluations[0]) << "analytic " << evaluations[1] << ", numeric " << evaluations[0];
 }
+
+// NLopt's other gradient algorithms run on the same gradient: each keeps its candidates' best
+// points and improves some of them.
+TEST(Gradient, EveryNloptGradientAlgorithmRefines) {
+  const Planner planner = scene().planner();
+  const PlanningScene ps = planner.buildScene(scene().model, scene().features, 4);
+  const Objective objective(ps, planner.experts(), planner.options().objective);
+  std::vector<Grasp> start = annealed(planner, ps, objective, 12);
+  objective.evaluateLikelihood(start);
+  std::map<std::uint64_t, double> before;
+  for (const Grasp& c : start) before[c.id] = c.log_likelihood;
+  for (const std::string algorithm : {"slsqp", "mma", "ccsaq"}) {
+    optimisers::NloptRefinementOptions o;
+    o.algorithm = algorithm;
+    o.max_evaluations = 30;
+    ASSERT_TRUE(o.usesGradient());
+    std::vector<Grasp> g = start;
+    optimisers::NloptRefinement(o).optimise(objective, g, 1);
+    int improved = 0;
+    for (const Grasp& a : g) {
+      EXPECT_GE(a.log_likelihood, before[a.id] - 1e-9) << algorithm << " candidate " << a.id;
+      if (a.log_likelihood > before[a.id] + 0.1) ++improved;
+    }
+    EXPECT_GE(improved, 3) << algorithm;
+  }
+}
