@@ -1,10 +1,12 @@
-# Time to quality with analytic gradients (issue 7, docs/performance.md, Update 21): 17,000 seed
-# grasps (Table 1: 50,000), 40 annealing steps with selection steps 1 and 15 (keep 10 %), then
-# L-BFGS (NLopt's LD_LBFGS, 40 evaluations of Eq. 23 and its gradient) on the 170 survivors.
-# The gradient (Objective::likelihoodGradient) costs about two evaluations, so L-BFGS's 40 cost
-# a third of BOBYQA's 220 in sa_nlopt_fast.yaml, and the time goes to more seeds instead. On the
-# one-view mug scene it takes 22.5-23.5 % of the one-view annealing preset's optimisation time
-# and reaches its median top-10 Eq. 26 value at 14 of seeds 1-20 (sa_nlopt_fast.yaml: 9 of 20).
+# Time to quality with analytic gradients (issue 7, docs/performance.md, Update 21): Alg. 2's
+# first selection on 15,000 seed grasps (Table 1: 50,000) keeping 10 %, a short L-BFGS climb
+# (NLopt's LD_LBFGS, 6 evaluations of Eq. 23 with its gradient) of the best half of the 1,500
+# kept, 20 annealing steps with a selection at step 8 (keep 10 %), then L-BFGS 40 on the 150
+# survivors. The climb puts each kept seed near its basin's top before the annealing compares
+# them, so the selection keeps basins rather than lucky seeds; the gradient costs about two
+# evaluations, so both climbs together cost less than sa_nlopt_fast.yaml's BOBYQA 220. On the
+# one-view mug scene it takes 22.5-25 % of the one-view annealing preset's optimisation time and
+# reaches its median top-10 Eq. 26 value at 15 of seeds 1-20 (sa_nlopt_fast.yaml: 9 of 20).
 poegrasp_config: 1
 components:
   hand:
@@ -17,9 +19,15 @@ components:
     class: configuration_expert
   collision:
     class: collision_expert
+  select:
+    class: simulated_annealing
+    params: {steps: 1, selection_steps: [1], keep_fraction: 0.1}
+  climb:
+    class: nlopt_refinement
+    params: {algorithm: lbfgs, max_evaluations: 6, max_candidates: 750}
   annealing:
     class: simulated_annealing
-    params: {steps: 40, selection_steps: [1, 15], keep_fraction: 0.1}
+    params: {steps: 20, selection_steps: [8], keep_fraction: 0.1}
   refine:
     class: nlopt_refinement
     params: {algorithm: lbfgs, max_evaluations: 40}
@@ -28,6 +36,6 @@ components:
     params:
       hand: "@hand"
       experts: ["@contact", "@configuration", "@collision"]
-      optimisers: ["@annealing", "@refine"]
+      optimisers: ["@select", "@climb", "@annealing", "@refine"]
       query_kernels: 5000
-      initial_candidates: 17000
+      initial_candidates: 15000
