@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "poegrasp/inference/grasp_io.hpp"
@@ -98,6 +99,28 @@ TEST(Cli, MissingPluginDirectoryIsNamed) {
   EXPECT_TRUE(isInputError(runCli({"--plugin-path", "/nonexistent/plugins", "plugins"}), {"/nonexistent/plugins"}));
   EXPECT_TRUE(isInputError(runCli({"plugins"}, {"POEGRASP_PLUGIN_PATH=/nonexistent/env_plugins"}),
                            {"/nonexistent/env_plugins"}));
+}
+
+// An InputError thrown by a plugin's code while it runs (not in its factory) reaches main after
+// the plugins are released and their libraries unloaded: the exception object must not live in
+// the plugin (its vtable did, and printing it crashed). Here: L-BFGS asked to refine a graph whose
+// Eq. 23 holds an expert without a gradient (the enclosure expert in its annealing stage).
+TEST(Cli, AnErrorARunningPluginThrowsIsReportedAfterItIsUnloaded) {
+  const std::string d = freshDir("gradient_refused");
+  std::string yaml = readText(std::string(POEGRASP_SOURCE_DIR) + "/docs/configs/clearance-enclosure.yaml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = yaml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    yaml.replace(at, from.size(), to);
+  };
+  replace("../../hands", std::string(POEGRASP_SOURCE_DIR) + "/hands");
+  replace("stage: selection", "stage: annealing");
+  replace("  planner:\n", "  refine:\n    class: nlopt_refinement\n    params: {algorithm: lbfgs, max_evaluations: 5}\n  planner:\n");
+  replace("optimisers: [\"@annealing\"]", "optimisers: [\"@annealing\", \"@refine\"]");
+  { std::ofstream(d + "/lbfgs-enclosure.yaml") << yaml; }
+  const RunResult r = runCli(planArgs(d + "/g.json", {"--config", d + "/lbfgs-enclosure.yaml"}));
+  EXPECT_TRUE(isInputError(r, {"lbfgs", "needs the gradient", "EnclosureExpert"})) << r.output;
+  EXPECT_FALSE(fs::exists(d + "/g.json"));
 }
 
 TEST(Cli, UnwritableOutputIsRefusedBeforePlanning) {

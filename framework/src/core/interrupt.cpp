@@ -7,6 +7,10 @@
 #include <atomic>
 #include <csignal>
 
+namespace poegrasp {
+Interrupted::~Interrupted() = default;
+}  // namespace poegrasp
+
 namespace poegrasp::interrupt {
 namespace {
 

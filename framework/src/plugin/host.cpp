@@ -18,6 +18,8 @@ namespace poegrasp {
 
 namespace fs = std::filesystem;
 
+PluginInputError::~PluginInputError() = default;
+
 std::vector<std::string> splitSearchPath(const std::string& s) {
   std::vector<std::string> out;
   std::size_t start = 0;

@@ -8,10 +8,11 @@
 namespace poegrasp {
 
 /// Thrown by interrupt::throwIfRequested(); the apps catch it and exit with 130 (128 + SIGINT).
-class Interrupted : public Error {
+class POEGRASP_CORE_API Interrupted : public Error {
  public:
   Interrupted() : Error("interrupted") {}
   using Error::Error;
+  ~Interrupted() override;  // in interrupt.cpp: the vtable lives in the core library (error.hpp)
 };
 
 namespace interrupt {

@@ -22,8 +22,9 @@ class BuildContext;
 /// An InputError raised by a plugin (bad params it found itself), re-labelled with the plugin id.
 /// Still an InputError, so the apps exit with 2. (ConfigErrors from a plugin, e.g. Params::fail,
 /// pass through unchanged: they already name file, line and key path.)
-class PluginInputError : public InputError {
+class POEGRASP_CORE_API PluginInputError : public InputError {
  public:
+  ~PluginInputError() override;  // in host.cpp: the vtable lives in the core library (error.hpp)
   PluginInputError(const std::string& plugin, const std::string& what)
       : InputError("plugin '" + plugin + "': " + what), plugin_(plugin) {}
   const std::string& plugin() const { return plugin_; }
