@@ -281,23 +281,9 @@ ConfigurationModel configModel() {
   }
   return ConfigurationModel(k, w, 0.015708, a);
 }
-void configuration(benchmark::State& st, bool reference) {
-  const ConfigurationModel m = configModel();
-  Rng rng(1);
-  std::vector<Eigen::VectorXd> q;
-  for (int i = 0; i < 256; ++i) {
-    Eigen::VectorXd x = m.kernels()[rng.index(1000)];
-    for (int j = 0; j < 20; ++j) x[j] += 0.015 * rng.normal();
-    q.push_back(x);
-  }
-  std::size_t i = 0;
-  for (auto _ : st) {
-    const Eigen::VectorXd& x = q[i++ & 255];
-    benchmark::DoNotOptimize(reference ? m.logDensityReference(x) : m.logDensity(x));
-  }
-}
-// Its gradient (ConfigurationModel::logDensityGradient) on the same configurations.
-void configurationGradient(benchmark::State& st) {
+// The configuration density (Eq. 16) near its kernels: the ball tree (mode 0), every kernel (1),
+// and its gradient (2: ConfigurationModel::logDensityGradient), on the same configurations.
+void configuration(benchmark::State& st, int mode) {
   const ConfigurationModel m = configModel();
   Rng rng(1);
   std::vector<Eigen::VectorXd> q;
@@ -309,8 +295,13 @@ void configurationGradient(benchmark::State& st) {
   std::vector<double> g(20);
   std::size_t i = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(m.logDensityGradient(q[i++ & 255].data(), g.data()));
-    benchmark::DoNotOptimize(g.data());
+    const Eigen::VectorXd& x = q[i++ & 255];
+    if (mode == 2) {
+      benchmark::DoNotOptimize(m.logDensityGradient(x.data(), g.data()));
+      benchmark::DoNotOptimize(g.data());
+    } else {
+      benchmark::DoNotOptimize(mode == 1 ? m.logDensityReference(x) : m.logDensity(x));
+    }
   }
 }
 void marginal(benchmark::State& st, bool reference) {
@@ -382,9 +373,9 @@ BENCHMARK_CAPTURE(collisionExpert, brute_force, true)->Unit(benchmark::kMicrosec
 BENCHMARK_CAPTURE(collisionExpert, point_sum_grid, false, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(collisionExpert, point_sum_brute_force, true, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK(collisionPrepare)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(configuration, ball_tree, false);
-BENCHMARK_CAPTURE(configuration, brute_force, true);
-BENCHMARK(configurationGradient);
+BENCHMARK_CAPTURE(configuration, ball_tree, 0);
+BENCHMARK_CAPTURE(configuration, brute_force, 1);
+BENCHMARK_CAPTURE(configuration, gradient, 2);
 BENCHMARK(queryDensityRealGradient);
 BENCHMARK_CAPTURE(marginal, fast, false)->Arg(1000);
 BENCHMARK_CAPTURE(marginal, reference, true)->Arg(1000);

@@ -105,7 +105,7 @@ OptimiserReport CeresRefinement::optimise(const Objective& objective, std::vecto
   OptimiserReport report;
   report.name = "ceres_refinement";
   report.candidates_in = grasps.size();
-  if (options_.analytic) requireGradient(objective, "ceres refinement 'derivatives': analytic", "use derivatives: numeric");
+  if (options_.analytic) objective.requireGradient("ceres refinement 'derivatives': analytic", "use derivatives: numeric");
   const std::vector<std::size_t> order = refinementOrder(objective, grasps, options_.max_candidates);
   std::atomic<std::size_t> evaluations{0};
   const Hand& hand = *objective.scene().hand;

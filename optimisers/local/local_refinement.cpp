@@ -5,8 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "poegrasp/core/error.hpp"
-
 namespace poegrasp::optimisers {
 
 LocalParameterisation::LocalParameterisation(const Hand& hand, const Grasp& start, const LocalBounds& b)
@@ -89,14 +87,6 @@ std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector
   if (max_candidates > 0 && order.size() > static_cast<std::size_t>(max_candidates))
     order.resize(static_cast<std::size_t>(max_candidates));
   return order;
-}
-
-void requireGradient(const Objective& objective, const std::string& what, const std::string& instead) {
-  std::vector<std::string> missing;
-  if (objective.differentiable(&missing)) return;
-  std::string list;
-  for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-  throw InputError(what + " needs the gradient of every expert of Eq. 23, and these give none: " + list + " (" + instead + ")");
 }
 
 double logLikelihoodOf(const Objective& objective, Grasp& g, Objective::Cache* cache) {

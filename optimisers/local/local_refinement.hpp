@@ -3,7 +3,6 @@
 // bounds; f(x) = log L^g (Eq. 23) of the moved grasp. Each candidate is refined independently
 // (in parallel), so results do not depend on the thread count.
 #pragma once
-#include <string>
 #include <vector>
 
 #include "poegrasp/inference/objective.hpp"
@@ -40,9 +39,6 @@ class LocalParameterisation {
 /// best `max_candidates` (> 0), best first (ties keep their order).
 std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector<Grasp>& grasps, int max_candidates);
 
-/// Throws InputError unless every expert of Eq. 23 gives a gradient: "<what> needs the gradient
-/// of every expert of Eq. 23, and these give none: <names> (<instead>)".
-void requireGradient(const Objective& objective, const std::string& what, const std::string& instead);
 /// log L (Eq. 23) of one grasp, through the objective's experts; with a cache (one slot, kept
 /// for all the evaluations of one refinement: the contact expert's neighbour lists), the same
 /// value, faster.

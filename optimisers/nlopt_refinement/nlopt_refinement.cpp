@@ -94,7 +94,7 @@ OptimiserReport NloptRefinement::optimise(const Objective& objective, std::vecto
   report.name = "nlopt_refinement";
   report.candidates_in = grasps.size();
   if (options_.usesGradient())
-    requireGradient(objective, "nlopt refinement 'algorithm': " + options_.algorithm,
+    objective.requireGradient("nlopt refinement 'algorithm': " + options_.algorithm,
                     "use a derivative-free algorithm: bobyqa, cobyla, neldermead, sbplx");
   const std::vector<std::size_t> order = refinementOrder(objective, grasps, options_.max_candidates);
   std::atomic<std::size_t> evaluations{0};

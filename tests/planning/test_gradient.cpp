@@ -69,6 +69,19 @@ std::vector<Grasp> annealed(const Planner& planner, const PlanningScene& ps, con
   return g;
 }
 
+// Checks that a refinement kept every candidate's likelihood (each keeps the best point it saw)
+// and returns how many it raised by more than 0.1 nat.
+int improvedWithoutLoss(const std::vector<Grasp>& before, const std::vector<Grasp>& after, const std::string& label) {
+  std::map<std::uint64_t, double> start;
+  for (const Grasp& c : before) start[c.id] = c.log_likelihood;
+  int improved = 0;
+  for (const Grasp& a : after) {
+    EXPECT_GE(a.log_likelihood, start.at(a.id) - 1e-9) << label << " candidate " << a.id;
+    if (a.log_likelihood > start.at(a.id) + 0.1) ++improved;
+  }
+  return improved;
+}
+
 }  // namespace
 
 // Each coordinate of the gradient the refinements use (wrist position, rotation vector through
@@ -138,15 +151,14 @@ TEST(Gradient, MatchesFiniteDifferencesOfEq23) {
 // L-BFGS with the analytic gradient keeps each candidate's best point (it never loses
 // likelihood), improves most annealed candidates, and gives the same grasps on 1 and 2 threads.
 TEST(Gradient, LbfgsRefinementNeverLosesAndIsThreadIndependent) {
-  std::vector<Grasp> results[2];
-  std::map<std::uint64_t, double> start;
+  std::vector<Grasp> results[2], start;
   for (int threads = 1; threads <= 2; ++threads) {
     const Planner planner = scene().planner(threads);
     const PlanningScene ps = planner.buildScene(scene().model, scene().features, 4);
     const Objective objective(ps, planner.experts(), planner.options().objective);
     std::vector<Grasp> g = annealed(planner, ps, objective, 40);
     objective.evaluateLikelihood(g);
-    for (const Grasp& c : g) start[c.id] = c.log_likelihood;
+    if (threads == 1) start = g;
     optimisers::NloptRefinementOptions o;
     o.algorithm = "lbfgs";
     o.max_evaluations = 40;
@@ -154,12 +166,7 @@ TEST(Gradient, LbfgsRefinementNeverLosesAndIsThreadIndependent) {
     EXPECT_EQ(r.candidates_out, 40u);
     results[threads - 1] = g;
   }
-  int improved = 0;
-  for (const Grasp& a : results[0]) {
-    EXPECT_GE(a.log_likelihood, start[a.id] - 1e-9) << "candidate " << a.id;
-    if (a.log_likelihood > start[a.id] + 0.1) ++improved;
-  }
-  EXPECT_GE(improved, 20) << "L-BFGS improved too few of 40 annealed candidates by 0.1 nat";
+  EXPECT_GE(improvedWithoutLoss(start, results[0], "lbfgs"), 20) << "L-BFGS improved too few of 40 annealed candidates by 0.1 nat";
   ASSERT_EQ(results[0].size(), results[1].size());
   for (std::size_t k = 0; k < results[0].size(); ++k) {
     EXPECT_EQ(results[0][k].id, results[1][k].id);
@@ -210,8 +217,6 @@ TEST(Gradient, CeresAnalyticJacobianRefines) {
   const Objective objective(ps, planner.experts(), planner.options().objective);
   std::vector<Grasp> start = annealed(planner, ps, objective, 30);
   objective.evaluateLikelihood(start);
-  std::map<std::uint64_t, double> before;
-  for (const Grasp& c : start) before[c.id] = c.log_likelihood;
   std::size_t evaluations[2] = {0, 0};
   for (const bool analytic : {false, true}) {
     optimisers::CeresRefinementOptions o;
@@ -219,12 +224,8 @@ TEST(Gradient, CeresAnalyticJacobianRefines) {
     o.analytic = analytic;
     std::vector<Grasp> g = start;
     evaluations[analytic] = optimisers::CeresRefinement(o).optimise(objective, g, 1).evaluations;
-    int improved = 0;
-    for (const Grasp& a : g) {
-      EXPECT_GE(a.log_likelihood, before[a.id] - 1e-9) << "candidate " << a.id;
-      if (a.log_likelihood > before[a.id] + 0.1) ++improved;
-    }
-    EXPECT_GE(improved, 15) << (analytic ? "analytic" : "numeric");
+    const std::string label = analytic ? "analytic" : "numeric";
+    EXPECT_GE(improvedWithoutLoss(start, g, label), 15) << label;
   }
   EXPECT_LT(3 * evaluations[1], evaluations[0]) << "analytic " << evaluations[1] << ", numeric " << evaluations[0];
 }
@@ -237,8 +238,6 @@ TEST(Gradient, EveryNloptGradientAlgorithmRefines) {
   const Objective objective(ps, planner.experts(), planner.options().objective);
   std::vector<Grasp> start = annealed(planner, ps, objective, 12);
   objective.evaluateLikelihood(start);
-  std::map<std::uint64_t, double> before;
-  for (const Grasp& c : start) before[c.id] = c.log_likelihood;
   for (const std::string algorithm : {"slsqp", "mma", "ccsaq"}) {
     optimisers::NloptRefinementOptions o;
     o.algorithm = algorithm;
@@ -246,11 +245,6 @@ TEST(Gradient, EveryNloptGradientAlgorithmRefines) {
     ASSERT_TRUE(o.usesGradient());
     std::vector<Grasp> g = start;
     optimisers::NloptRefinement(o).optimise(objective, g, 1);
-    int improved = 0;
-    for (const Grasp& a : g) {
-      EXPECT_GE(a.log_likelihood, before[a.id] - 1e-9) << algorithm << " candidate " << a.id;
-      if (a.log_likelihood > before[a.id] + 0.1) ++improved;
-    }
-    EXPECT_GE(improved, 3) << algorithm;
+    EXPECT_GE(improvedWithoutLoss(start, g, algorithm), 3) << algorithm;
   }
 }

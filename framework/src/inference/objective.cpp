@@ -240,13 +240,16 @@ bool Objective::differentiable(std::vector<std::string>* missing) const {
   return all;
 }
 
-double Objective::likelihoodGradient(Grasp& g, Cache* cache, std::vector<double>& grad) const {
+void Objective::requireGradient(const std::string& what, const std::string& instead) const {
   std::vector<std::string> missing;
-  if (!differentiable(&missing)) {
-    std::string list;
-    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    throw InputError("objective: no gradient of Eq. 23: these experts give none: " + list);
-  }
+  if (differentiable(&missing)) return;
+  std::string list;
+  for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+  throw InputError(what + " needs the gradient of every expert of Eq. 23, and these give none: " + list + " (" + instead + ")");
+}
+
+double Objective::likelihoodGradient(Grasp& g, Cache* cache, std::vector<double>& grad) const {
+  requireGradient("Objective::likelihoodGradient", "check Objective::differentiable first");
   {
     std::vector<Grasp> one{g};
     const double ninf = -std::numeric_limits<double>::infinity();

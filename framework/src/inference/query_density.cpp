@@ -612,6 +612,18 @@ inline void rowDistances512(const double* rows, const std::uint32_t* js, std::ui
   rowDistances(rows, js, 0, m, r, ax2, d2);
 }
 #endif
+// rowDistances on the widest instruction set this CPU has (each gives the same bits).
+inline void listDistances(const double* rows, const std::uint32_t* js, std::uint32_t m, const double* r, double ax2,
+                          double* d2) {
+#ifdef POEGRASP_X86_DISPATCH
+  static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
+#else
+  constexpr bool avx512 = false, avx2 = false;
+#endif
+  if (avx512) rowDistances512(rows, js, m, r, ax2, d2);
+  else if (avx2) rowDistances256(rows, js, m, r, ax2, d2);
+  else rowDistances(rows, js, 0, m, r, ax2, d2);
+}
 }  // namespace
 
 // The kernels of the hood in chunks: their distances from the rows (the expression of
@@ -627,17 +639,10 @@ POEGRASP_HOT_CLONES double QueryDensity::logDensityIn(const Neighbourhood& hood,
   const std::size_t total = hood.kernels.size();
   const double* __restrict lw = lw_.data();
   double d2[kLeafSize], w[kLeafSize];
-#ifdef POEGRASP_X86_DISPATCH
-  static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
-#else
-  constexpr bool avx512 = false, avx2 = false;
-#endif
   for (std::size_t at = 0; at < total; at += kLeafSize) {
     const std::uint32_t m = static_cast<std::uint32_t>(std::min<std::size_t>(kLeafSize, total - at));
     const std::uint32_t* __restrict js = list + at;
-    if (avx512) rowDistances512(rows_.data(), js, m, r, ax2, d2);
-    else if (avx2) rowDistances256(rows_.data(), js, m, r, ax2, d2);
-    else rowDistances(rows_.data(), js, 0, m, r, ax2, d2);
+    listDistances(rows_.data(), js, m, r, ax2, d2);
     for (std::uint32_t i = 0; i < m; ++i) w[i] = lw[js[i]];
     acc.add(w, d2, m, cutoff_);
   }
@@ -762,17 +767,10 @@ double QueryDensity::logDensityGradient(const Pose& pose, int cap, const Neighbo
   // are kept as in the value.
   const double r[7] = {x.x(), x.y(), x.z(), qw, qu.x(), qu.y(), qu.z()};
   double d2[kLeafSize];
-#ifdef POEGRASP_X86_DISPATCH
-  static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
-#else
-  constexpr bool avx512 = false, avx2 = false;
-#endif
   for (std::size_t at = 0; at < total; at += kLeafSize) {
     const std::uint32_t m = static_cast<std::uint32_t>(std::min<std::size_t>(kLeafSize, total - at));
     const std::uint32_t* js = list + at;
-    if (avx512) rowDistances512(rows_.data(), js, m, r, ax2, d2);
-    else if (avx2) rowDistances256(rows_.data(), js, m, r, ax2, d2);
-    else rowDistances(rows_.data(), js, 0, m, r, ax2, d2);
+    listDistances(rows_.data(), js, m, r, ax2, d2);
     for (std::uint32_t i = 0; i < m; ++i)
       if (d2[i] <= cutoff_) terms.push_back({lw_[js[i]] - d2[i], d2[i], js[i]});
   }

@@ -61,6 +61,9 @@ class Objective {
   /// True if every expert of Eq. 23 (the contact and configuration terms) gives a gradient
   /// (PreparedExpert::differentiable); the names of those that do not go to `missing`, if given.
   bool differentiable(std::vector<std::string>* missing = nullptr) const;
+  /// InputError unless differentiable(): "<what> needs the gradient of every expert of Eq. 23,
+  /// and these give none: <names> (<instead>)".
+  void requireGradient(const std::string& what, const std::string& instead) const;
   /// Eq. 23 of g, as evaluateLikelihood gives it (through slot 0 of `cache`, if given: the same
   /// value, faster), filled into g, and its gradient into grad (resized to 6 + numJoints):
   /// grad[0..3) = d/dp of the wrist position (1/m), grad[3..6) = d/dw for the wrist rotation
