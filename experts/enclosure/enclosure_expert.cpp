@@ -19,6 +19,7 @@ void EnclosureExpertOptions::validate() const {
     throw InputError("enclosure expert 'contact_distance': must be in [0, 0.05] m");
   if (!(cell >= 1e-4 && cell <= 0.05)) throw InputError("enclosure expert 'cell': must be in [1e-4, 0.05] m");
   if (!(search_radius > 0 && search_radius <= 0.05)) throw InputError("enclosure expert 'search_radius': must be in (0, 0.05] m");
+  if (!(required_weight >= 0 && required_weight <= 1e4)) throw InputError("enclosure expert 'required_weight': must be in [0, 1e4]");
 }
 
 EnclosureExpert::EnclosureExpert(EnclosureExpertOptions options) : options_(options) { options_.validate(); }
@@ -39,6 +40,8 @@ class CellNearest {
     // At most ~8 million cells (32 MB of ids): a cloud larger than a table top gets coarser cells.
     cell = std::max(cell, std::cbrt(extent.prod() / 8.0e6));
     inv_ = 1.0 / cell;
+    cell_ = cell;
+    r2_ = radius * radius;
     for (int a = 0; a < 3; ++a) n_[a] = std::max<long>(1, static_cast<long>(std::ceil(extent[a] * inv_)));
     id_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]), -1);
     std::vector<float> best(id_.size(), std::numeric_limits<float>::infinity());
@@ -60,17 +63,46 @@ class CellNearest {
       for (std::int32_t i : ids) {
         const Vec3& p = f[static_cast<std::size_t>(i)].p;
         const long ci = cellOf(p, 0), cj = cellOf(p, 1), ck = cellOf(p, 2);
-        for (long x = std::max(x0, ci - reach); x <= std::min(x1, ci + reach); ++x)
-          for (long y = std::max(0L, cj - reach); y <= std::min(n_[1] - 1, cj + reach); ++y)
-            for (long z = std::max(0L, ck - reach); z <= std::min(n_[2] - 1, ck + reach); ++z) {
+        for (long x = std::max(x0, ci - reach); x <= std::min(x1, ci + reach); ++x) {
+          const double dx = lo_.x() + cell * (static_cast<double>(x) + 0.5) - p.x();
+          for (long y = std::max(0L, cj - reach); y <= std::min(n_[1] - 1, cj + reach); ++y) {
+            const double dy = lo_.y() + cell * (static_cast<double>(y) + 0.5) - p.y();
+            // Only the cells of this column whose centres can lie within the radius (the ball's
+            // chord, a cell wider for rounding): a third of the cube's cells, the same grid.
+            const double rest = r2 - dx * dx - dy * dy;
+            if (rest < -1e-9 * r2) continue;
+            const double half = std::sqrt(std::max(rest, 0.0)) * inv_ + 1.0;
+            const double zc = (p.z() - lo_.z()) * inv_ - 0.5;  // p's z in cell-centre units
+            const long z_lo = std::max({0L, ck - reach, static_cast<long>(std::floor(zc - half))});
+            const long z_hi = std::min({n_[2] - 1, ck + reach, static_cast<long>(std::ceil(zc + half))});
+            for (long z = z_lo; z <= z_hi; ++z) {
               const Vec3 c = lo_ + cell * Vec3(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5, static_cast<double>(z) + 0.5);
               const double d2 = (c - p).squaredNorm();
               if (d2 > r2) continue;
               const std::size_t k = static_cast<std::size_t>((x * n_[1] + y) * n_[2] + z);
               if (static_cast<float>(d2) < best[k]) best[k] = static_cast<float>(d2), id_[k] = i;
             }
+          }
+        }
       }
     });
+  }
+  /// The reference of at(): every feature scanned, in index order, by the same rule (a squared
+  /// distance from the centre of x's cell within the radius, strictly nearer as a float wins).
+  int atReference(const Vec3& x, const std::vector<SurfaceFeature>& f) const {
+    const Vec3 u = (x - lo_) * inv_;
+    if (!(u.x() >= 0 && u.y() >= 0 && u.z() >= 0)) return -1;
+    const long i = static_cast<long>(u.x()), j = static_cast<long>(u.y()), k = static_cast<long>(u.z());
+    if (i >= n_[0] || j >= n_[1] || k >= n_[2]) return -1;
+    const Vec3 c = lo_ + cell_ * Vec3(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5, static_cast<double>(k) + 0.5);
+    float best = std::numeric_limits<float>::infinity();
+    int id = -1;
+    for (std::size_t t = 0; t < f.size(); ++t) {
+      const double d2 = (c - f[t].p).squaredNorm();
+      if (d2 > r2_) continue;
+      if (static_cast<float>(d2) < best) best = static_cast<float>(d2), id = static_cast<int>(t);
+    }
+    return id;
   }
   /// The feature nearest x's cell, or -1 (none within the radius, or outside the grid).
   int at(const Vec3& x) const {
@@ -83,7 +115,7 @@ class CellNearest {
 
  private:
   Vec3 lo_;
-  double inv_ = 1.0;
+  double inv_ = 1.0, cell_ = 1.0, r2_ = 0.0;
   long n_[3] = {1, 1, 1};
   std::vector<std::int32_t> id_;
 };
@@ -110,6 +142,15 @@ class PreparedEnclosure : public PreparedExpert {
       for (int c = static_cast<int>(l); c >= 0; c = hd.links[static_cast<std::size_t>(c)].parent_link)
         if (hd.links[static_cast<std::size_t>(c)].parent_joint >= 0) path_joints_[l].push_back(hd.links[static_cast<std::size_t>(c)].parent_joint);
     }
+    for (const std::string& name : o.required_links) {
+      int found = -1;
+      for (std::size_t l = 0; l < links; ++l)
+        if (hd.links[l].name == name) found = static_cast<int>(l);
+      if (found < 0) throw InputError("enclosure expert 'required_links': hand '" + hd.name + "' has no link '" + name + "'");
+      if (points_[static_cast<std::size_t>(found)].empty())
+        throw InputError("enclosure expert 'required_links': link '" + name + "' has no collision geometry, so it never touches");
+      required_.push_back(found);
+    }
     for (const auto& type : scene.model->types) {
       pregrasp_.push_back(waypointOffset(type, 0));
       std::vector<int> want;
@@ -126,9 +167,32 @@ class PreparedEnclosure : public PreparedExpert {
 
   void evaluate(const ExpertBatch& b, double* out) const override {
     Scratch s;
-    for (std::size_t k = 0; k < b.size; ++k) out[k] = -o_.weight * squeeze(b.grasps[k], b.link_poses + k * points_.size(), s, nullptr);
+    EnclosureDetail d;
+    for (std::size_t k = 0; k < b.size; ++k) {
+      const double c = squeeze(b.grasps[k], b.link_poses + k * points_.size(), s, &d);
+      out[k] = -o_.weight * c - (d.required_touching ? 0.0 : o_.required_weight);
+    }
+  }
+  // The same squeeze with every nearest-feature lookup a scan of the whole cloud.
+  void evaluateReference(const ExpertBatch& b, double* out) const override {
+    Scratch s;
+    EnclosureDetail d;
+    for (std::size_t k = 0; k < b.size; ++k) {
+      const double c = squeeze(b.grasps[k], b.link_poses + k * points_.size(), s, &d, true);
+      out[k] = -o_.weight * c - (d.required_touching ? 0.0 : o_.required_weight);
+    }
   }
   double upperBound(int) const override { return 0.0; }
+  std::size_t lookupMismatches(const std::vector<Vec3>& points, std::size_t* found) const {
+    std::size_t bad = 0, hit = 0;
+    for (const Vec3& x : points) {
+      const int a = grid_.at(x);
+      bad += a != grid_.atReference(x, scene_.features.features);
+      hit += a >= 0;
+    }
+    if (found) *found = hit;
+    return bad;
+  }
 
   struct Scratch {
     std::vector<Pose> poses;
@@ -136,7 +200,7 @@ class PreparedEnclosure : public PreparedExpert {
   };
 
   // The cost c of one candidate (the header's); `d`, if given, receives what touched.
-  double squeeze(const Grasp& g, const Pose* grasp_poses, Scratch& s, EnclosureDetail* d) const {
+  double squeeze(const Grasp& g, const Pose* grasp_poses, Scratch& s, EnclosureDetail* d, bool reference = false) const {
     const Hand& hand = *scene_.hand;
     const std::size_t links = points_.size();
     s.touched.assign(links, 0);
@@ -151,7 +215,7 @@ class PreparedEnclosure : public PreparedExpert {
     auto touches = [&](const Pose& pose, std::size_t l, double limit) {
       for (const Vec3& local : points_[l]) {
         const Vec3 x = pose.transform(local);
-        const int f = grid_.at(x);
+        const int f = reference ? grid_.atReference(x, scene_.features.features) : grid_.at(x);
         if (f < 0) continue;
         const SurfaceFeature& sf = scene_.features.features[static_cast<std::size_t>(f)];
         if ((x - sf.p).dot(sf.normal()) <= limit) return true;
@@ -180,6 +244,8 @@ class PreparedEnclosure : public PreparedExpert {
     for (int l : want) hit += s.touched[static_cast<std::size_t>(l)];
     const double c = 1.0 - static_cast<double>(hit) / static_cast<double>(std::max<std::size_t>(1, want.size()));
     if (d) {
+      d->required_touching = required_.empty();
+      for (int l : required_) d->required_touching = d->required_touching || s.touched[static_cast<std::size_t>(l)];
       d->cost = c;
       d->wanted = static_cast<int>(want.size());
       d->wanted_touching = hit;
@@ -198,6 +264,7 @@ class PreparedEnclosure : public PreparedExpert {
   std::vector<std::vector<int>> path_joints_;  // [link] joints between it and the root
   std::vector<PathOffset> pregrasp_;           // [type] the approach's start
   std::vector<std::vector<int>> type_links_;   // [type] T: the links with a contact model
+  std::vector<int> required_;                  // required_links, as link indices
 };
 
 }  // namespace
@@ -209,6 +276,12 @@ EnclosureDetail enclosureDetail(const PreparedExpert& prepared, const Grasp& g, 
   EnclosureDetail d;
   p->squeeze(g, link_poses, s, &d);
   return d;
+}
+
+std::size_t enclosureLookupMismatches(const PreparedExpert& prepared, const std::vector<Vec3>& points, std::size_t* found) {
+  const auto* p = dynamic_cast<const PreparedEnclosure*>(&prepared);
+  if (!p) throw InputError("enclosureLookupMismatches: not a prepared enclosure expert");
+  return p->lookupMismatches(points, found);
 }
 
 std::shared_ptr<const PreparedExpert> EnclosureExpert::prepare(const PlanningScene& scene) const {

@@ -18,6 +18,7 @@
 // hand. The object stays where it is (the simulator's squeeze moves it), friction and forces are
 // left out, and a link that closes through a part the cameras did not see touches nothing.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "poegrasp/expert/expert.hpp"
@@ -36,6 +37,11 @@ struct EnclosureExpertOptions {
   double contact_distance = 0.003;  ///< m: a link this near the seen surface at the grasp touches, [0, 0.05]
   double cell = 0.0025;             ///< m: the nearest-point grid's cell, [1e-4, 0.05]
   double search_radius = 0.01;      ///< m: surface farther than this from a test point is not seen, (0, 0.05]
+  /// Links of which at least one must touch (by name, for example the thumb's: a power grasp
+  /// without the thumb on the object hangs on the fingers); where none does, the log value loses
+  /// required_weight more. Empty: no such term.
+  std::vector<std::string> required_links;
+  double required_weight = 0.0;     ///< [0, 1e4]
   void validate() const;
 };
 
@@ -58,9 +64,14 @@ struct EnclosureDetail {
   std::vector<int> touching;  ///< every link that touches (T's and the others), in link order
   int wanted = 0;             ///< |T|
   int wanted_touching = 0;    ///< |links of T that touch|
+  bool required_touching = true;  ///< one of required_links touches (true where there are none)
 };
 /// The detail behind one candidate's value; `prepared` must come from EnclosureExpert::prepare
 /// (InputError otherwise).
 EnclosureDetail enclosureDetail(const PreparedExpert& prepared, const Grasp& g, const Pose* link_poses);
+
+/// For tests: of `points`, how many the nearest-point grid answers differently from a scan of the
+/// whole cloud (CellNearest::atReference), and in `found` how many have a nearest point at all.
+std::size_t enclosureLookupMismatches(const PreparedExpert& prepared, const std::vector<Vec3>& points, std::size_t* found);
 
 }  // namespace poegrasp::experts

@@ -18,6 +18,10 @@ poegrasp::ParamSchema schema() {
   s.addDouble("cell", d.cell).range(1e-4, 0.05).withUnit("m").withDoc("cell of the nearest-point grid");
   s.addDouble("search_radius", d.search_radius).range(1e-4, 0.05).withUnit("m")
       .withDoc("surface farther than this from a link point is not seen");
+  s.addStringList("required_links", d.required_links)
+      .withDoc("link names of which at least one must touch in the squeeze (for example the thumb's); [] for none");
+  s.addDouble("required_weight", d.required_weight).range(0, 1e4)
+      .withDoc("where none of required_links touches, the log value loses this much more");
   return s;
 }
 std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::BuildContext&) {
@@ -30,6 +34,8 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   o.contact_distance = p.getDouble("contact_distance");
   o.cell = p.getDouble("cell");
   o.search_radius = p.getDouble("search_radius");
+  o.required_links = p.getStringList("required_links");
+  o.required_weight = p.getDouble("required_weight");
   return std::make_shared<poegrasp::experts::EnclosureExpert>(o);
 }
 }  // namespace

@@ -12,6 +12,7 @@
 #include "poegrasp/inference/planner.hpp"
 #include "poegrasp/learning/learner.hpp"
 #include "poegrasp/learning/teach.hpp"
+#include "poegrasp/math/kernels.hpp"
 
 using namespace poegrasp;
 
@@ -147,4 +148,90 @@ TEST(Enclosure, StageChoosesTheTermAndBadOptionsAreRefused) {
   bad([](auto& b) { b.search_radius = 0; }, "search_radius");
   bad([](auto& b) { b.cell = 0; }, "cell");
   bad([](auto& b) { b.squeeze_factor = 11; }, "squeeze_factor");
+}
+
+// required_links: where one of them touches, the value is the plain one; where none does, it
+// loses required_weight more. The power tube's taught grasp touches with the thumb (Session 19's
+// table in docs/results.md); lifted 10 cm it touches nothing. Unknown names are refused.
+TEST(Enclosure, RequiredLinksCostTheirWeightOnlyWhereNoneTouches) {
+  const Scene& s = sceneOf("power_tube");
+  auto value = [&](const experts::EnclosureExpertOptions& o, const Grasp& g, experts::EnclosureDetail* d) {
+    const auto prepared = experts::EnclosureExpert(o).prepare(s.scene);
+    std::vector<Pose> poses;
+    s.hand->forwardKinematics(g.wrist, g.joints, poses);
+    double v = 1.0;
+    prepared->evaluate(ExpertBatch{g.type, &g, 1, poses.data(), nullptr, 0}, &v);
+    *d = experts::enclosureDetail(*prepared, g, poses.data());
+    return v;
+  };
+  experts::EnclosureExpertOptions plain, thumb;
+  thumb.required_links = {"thumb_proximal", "thumb_medial", "thumb_distal"};
+  thumb.required_weight = 30.0;
+  experts::EnclosureDetail d0, d1;
+  for (const Vec3& shift : {Vec3(0, 0, 0), Vec3(0, 0, 0.10)}) {
+    const double v0 = value(plain, s.taught(shift), &d0);
+    const double v1 = value(thumb, s.taught(shift), &d1);
+    EXPECT_TRUE(d0.required_touching);  // nothing is required
+    const bool on = shift.z() == 0.0;
+    EXPECT_EQ(d1.required_touching, on) << "shift " << shift.transpose();
+    EXPECT_DOUBLE_EQ(v1, on ? v0 : v0 - 30.0) << "shift " << shift.transpose();
+  }
+  EXPECT_DOUBLE_EQ(value(thumb, s.taught(Vec3(0, 0, 0.10)), &d1), -plain.weight - 30.0);
+  experts::EnclosureExpertOptions bad = thumb;
+  bad.required_links = {"thumb_distal", "sixth_finger"};
+  try {
+    experts::EnclosureExpert(bad).prepare(s.scene);
+    ADD_FAILURE() << "an unknown link was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'sixth_finger'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("required_links"), std::string::npos) << e.what();
+  }
+  bad = thumb;
+  bad.required_weight = -1;
+  EXPECT_THROW(experts::EnclosureExpert{bad}, InputError);
+}
+
+// The nearest-feature grid gives the answers of a scan of the whole cloud (evaluateReference),
+// on every type's taught grasp moved about its object by up to 2 cm and 0.3 rad: the same
+// values, with and without required links.
+TEST(Enclosure, GridEqualsTheReferenceScan) {
+  experts::EnclosureExpertOptions o;
+  o.required_links = {"thumb_distal"};
+  o.required_weight = 5.0;
+  Rng rng(31);
+  int open = 0, n = 0;
+  for (const char* type : {"power_tube", "pinch", "handle"}) {
+    const Scene& s = sceneOf(type);
+    const auto prepared = experts::EnclosureExpert(o).prepare(s.scene);
+    std::vector<Grasp> g(40);
+    std::vector<Pose> poses, one;
+    for (auto& x : g) {
+      x = s.taught(Vec3(rng.normal(0, 0.01), rng.normal(0, 0.01), rng.normal(0, 0.01)));
+      x.wrist.q = sampleVmf(rng, x.wrist.q, 1.0 / (0.3 * 0.3));
+      s.hand->forwardKinematics(x.wrist, x.joints, one);
+      poses.insert(poses.end(), one.begin(), one.end());
+    }
+    std::vector<double> fast(g.size()), ref(g.size());
+    const ExpertBatch b{0, g.data(), g.size(), poses.data(), nullptr, 0};
+    prepared->evaluate(b, fast.data());
+    prepared->evaluateReference(b, ref.data());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      EXPECT_EQ(fast[i], ref[i]) << type << " " << i;
+      open += fast[i] < 0 && fast[i] > -o.weight - o.required_weight;
+      ++n;
+    }
+  }
+  EXPECT_GT(open, n / 4) << "too few grasps touch in part: the comparison tests little";
+  // The lookups themselves, at points spread over the cloud's box grown by 2 cm: every answer is
+  // the scan's (a value above can hide a different nearest point that is on the same side).
+  const Scene& s = sceneOf("handle");
+  const auto prepared = experts::EnclosureExpert(o).prepare(s.scene);
+  Eigen::AlignedBox3d box;
+  for (const auto& f : s.scene.features.features) box.extend(f.p);
+  std::vector<Vec3> points(20000);
+  for (auto& x : points)
+    for (int a = 0; a < 3; ++a) x[a] = rng.uniform(box.min()[a] - 0.02, box.max()[a] + 0.02);
+  std::size_t found = 0;
+  EXPECT_EQ(experts::enclosureLookupMismatches(*prepared, points, &found), 0u);
+  EXPECT_GT(found, points.size() / 10);
 }

@@ -78,7 +78,7 @@ std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, st
   const Hand& hand = *hand_;
   Objective runner(scene, {}, options_.objective);
   runner.parallelFor(out.size(), [&](std::size_t b, std::size_t e) {
-    std::vector<Pose> poses;
+    std::vector<Pose> poses, world;
     for (std::size_t k = b; k < e; ++k) {
       const int g = types[k / per_type];
       const auto& dens = scene.densities[static_cast<std::size_t>(g)];
@@ -96,8 +96,11 @@ std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, st
         hand.forwardKinematics(Pose::identity(), grasp.joints, poses);
         // wrist o T_link = s  =>  wrist = s o T_link^-1
         grasp.wrist = s * poses[static_cast<std::size_t>(grasp.seed_link)].inverse();
-        hand.forwardKinematics(grasp.wrist, grasp.joints, poses);
-        if (!runner.collidesWithTable(poses.data())) break;
+        // The links in the world, for the table test, as wrist o T_link: a second forward
+        // kinematics from the wrist would cost twice as much, and it was most of this loop.
+        world.resize(poses.size());
+        for (std::size_t l = 0; l < poses.size(); ++l) world[l] = grasp.wrist * poses[l];
+        if (!runner.collidesWithTable(world.data())) break;
       }
     }
   });
@@ -138,8 +141,11 @@ PlanResult Planner::plan(std::shared_ptr<const ModelFile> model, const FeatureCl
   result.seconds_query = since(t0);
   const auto t1 = Clock::now();
   const Objective objective(scene, experts_, options_.objective);
+  const double prepared_s = since(t1);
+  const auto t_seeds = Clock::now();
   std::vector<Grasp> grasps = seedGrasps(scene, options_.initial_candidates, seed ^ 0x2545F4914F6CDD1DULL);
-  log::info("optimising " + std::to_string(grasps.size()) + " seed grasps");
+  log::info("optimising " + std::to_string(grasps.size()) + " seed grasps (experts prepared in " + std::to_string(prepared_s) +
+            " s, seeds drawn in " + std::to_string(since(t_seeds)) + " s)");
   std::uint64_t stage_seed = seed;
   for (const auto& opt : chain_) {
     interrupt::throwIfRequested();
