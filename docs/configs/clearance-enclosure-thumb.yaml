@@ -1,8 +1,8 @@
 # clearance-enclosure-cutoff25.yaml with a required thumb: where the enclosure expert's kinematic
 # squeeze on the cloud leaves all three of the thumb's links off the seen surface, the grasp's
 # log W loses 30 more (experts/enclosure: required_links, required_weight). On the benchmark
-# (docs/results.md, Session 22) it changes 2 of 180 trials against the file it extends, both up:
-# 7 views 49/120 over seeds 1-6 (against 47/120), 1 view 17/60 over seeds 1-3 (the same).
+# (docs/results.md, Session 22) it changes 3 of 240 trials against the file it extends, all up:
+# over seeds 1-6, 7 views 49/120 (against 47/120) and 1 view 35/120 (against 34/120).
 poegrasp_config: 1
 components:
   hand:
