@@ -68,7 +68,8 @@ class CellNearest {
           for (long y = std::max(0L, cj - reach); y <= std::min(n_[1] - 1, cj + reach); ++y) {
             const double dy = lo_.y() + cell * (static_cast<double>(y) + 0.5) - p.y();
             // Only the cells of this column whose centres can lie within the radius (the ball's
-            // chord, a cell wider for rounding): a third of the cube's cells, the same grid.
+            // chord, widened by a cell at each end for rounding) instead of the cube's whole
+            // column: the same grid, built 1.6 times faster (docs/performance.md, Update 22).
             const double rest = r2 - dx * dx - dy * dy;
             if (rest < -1e-9 * r2) continue;
             const double half = std::sqrt(std::max(rest, 0.0)) * inv_ + 1.0;
@@ -165,23 +166,9 @@ class PreparedEnclosure : public PreparedExpert {
     }
   }
 
-  void evaluate(const ExpertBatch& b, double* out) const override {
-    Scratch s;
-    EnclosureDetail d;
-    for (std::size_t k = 0; k < b.size; ++k) {
-      const double c = squeeze(b.grasps[k], b.link_poses + k * points_.size(), s, &d);
-      out[k] = -o_.weight * c - (d.required_touching ? 0.0 : o_.required_weight);
-    }
-  }
+  void evaluate(const ExpertBatch& b, double* out) const override { run(b, out, false); }
   // The same squeeze with every nearest-feature lookup a scan of the whole cloud.
-  void evaluateReference(const ExpertBatch& b, double* out) const override {
-    Scratch s;
-    EnclosureDetail d;
-    for (std::size_t k = 0; k < b.size; ++k) {
-      const double c = squeeze(b.grasps[k], b.link_poses + k * points_.size(), s, &d, true);
-      out[k] = -o_.weight * c - (d.required_touching ? 0.0 : o_.required_weight);
-    }
-  }
+  void evaluateReference(const ExpertBatch& b, double* out) const override { run(b, out, true); }
   double upperBound(int) const override { return 0.0; }
   std::size_t lookupMismatches(const std::vector<Vec3>& points, std::size_t* found) const {
     std::size_t bad = 0, hit = 0;
@@ -198,6 +185,16 @@ class PreparedEnclosure : public PreparedExpert {
     std::vector<Pose> poses;
     std::vector<char> touched, moved;
   };
+
+  // log value = -weight c, less required_weight where none of required_links touches.
+  void run(const ExpertBatch& b, double* out, bool reference) const {
+    Scratch s;
+    EnclosureDetail d;
+    for (std::size_t k = 0; k < b.size; ++k) {
+      const double c = squeeze(b.grasps[k], b.link_poses + k * points_.size(), s, &d, reference);
+      out[k] = -o_.weight * c - (d.required_touching ? 0.0 : o_.required_weight);
+    }
+  }
 
   // The cost c of one candidate (the header's); `d`, if given, receives what touched.
   double squeeze(const Grasp& g, const Pose* grasp_poses, Scratch& s, EnclosureDetail* d, bool reference = false) const {
