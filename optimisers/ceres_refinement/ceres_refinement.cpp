@@ -70,9 +70,7 @@ class AnalyticResidual : public ceres::CostFunction {
       Grasp g = d.param->apply(x[0]);
       double v;
       if (jacobians && jacobians[0]) {
-        v = d.objective->likelihoodGradient(g, d.cache, world_);
-        dx_.resize(static_cast<std::size_t>(d.param->size()));
-        d.param->gradient(x[0], world_, dx_.data());
+        v = logLikelihoodGradientOf(*d.objective, *d.param, x[0], g, d.cache, world_, dx_);
       } else {
         v = logLikelihoodOf(*d.objective, g, d.cache);
       }

@@ -99,4 +99,12 @@ double logLikelihoodOf(const Objective& objective, Grasp& g, Objective::Cache* c
   return g.log_likelihood;
 }
 
+double logLikelihoodGradientOf(const Objective& objective, const LocalParameterisation& param, const double* x, Grasp& g,
+                               Objective::Cache* cache, std::vector<double>& world, std::vector<double>& dx) {
+  const double v = objective.likelihoodGradient(g, cache, world);
+  dx.resize(static_cast<std::size_t>(param.size()));
+  param.gradient(x, world, dx.data());
+  return v;
+}
+
 }  // namespace poegrasp::optimisers

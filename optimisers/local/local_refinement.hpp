@@ -44,4 +44,10 @@ std::vector<std::size_t> refinementOrder(const Objective& objective, std::vector
 /// value, faster.
 double logLikelihoodOf(const Objective& objective, Grasp& g, Objective::Cache* cache = nullptr);
 
+/// logLikelihoodOf(g) for g = param.apply(x), and its gradient in x's coordinates into dx
+/// (resized to param.size()): Objective::likelihoodGradient's, through
+/// LocalParameterisation::gradient. `world` is scratch for the former.
+double logLikelihoodGradientOf(const Objective& objective, const LocalParameterisation& param, const double* x, Grasp& g,
+                               Objective::Cache* cache, std::vector<double>& world, std::vector<double>& dx);
+
 }  // namespace poegrasp::optimisers

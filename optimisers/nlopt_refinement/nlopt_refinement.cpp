@@ -66,9 +66,7 @@ double callback(unsigned n, const double* x, double* grad, void* data) {
     Grasp g = d->param->apply(d->full.data());
     double v;
     if (grad) {  // a gradient algorithm: the value and its gradient in one pass
-      v = d->objective->likelihoodGradient(g, d->cache, d->world);
-      d->dx.resize(d->full.size());
-      d->param->gradient(d->full.data(), d->world, d->dx.data());
+      v = logLikelihoodGradientOf(*d->objective, *d->param, d->full.data(), g, d->cache, d->world, d->dx);
       for (std::size_t i = 0; i < d->moved->size(); ++i) grad[i] = std::isfinite(v) ? d->dx[(*d->moved)[i]] : 0.0;
     } else {
       v = logLikelihoodOf(*d->objective, g, d->cache);
