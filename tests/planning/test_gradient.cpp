@@ -57,17 +57,32 @@ const GradientScene& scene() {
   return s;
 }
 
-// Candidates with their links near the object: seeds annealed for a few steps, the best kept.
-std::vector<Grasp> annealed(const Planner& planner, const PlanningScene& ps, const Objective& objective, std::size_t n) {
-  std::vector<Grasp> g = planner.seedGrasps(ps, 2000, 5);
-  optimisers::SimulatedAnnealingOptions sa;
-  sa.steps = 30;
-  sa.selection_steps = {1};
-  sa.keep_fraction = 0.05;
-  optimisers::SimulatedAnnealing(sa).optimise(objective, g, 9);
-  if (g.size() > n) g.resize(n);
-  return g;
-}
+// A planner of the scene, its planning scene (query densities of seed 4) and the objective
+// over it. Not copyable: the objective refers to the scene.
+struct Problem {
+  Planner planner;
+  PlanningScene ps;
+  Objective objective;
+  explicit Problem(int threads = 1, std::vector<std::shared_ptr<const Expert>> experts = {})
+      : planner(scene().planner(threads, std::move(experts))),
+        ps(planner.buildScene(scene().model, scene().features, 4)),
+        objective(ps, planner.experts(), planner.options().objective) {}
+  Problem(const Problem&) = delete;
+  Problem& operator=(const Problem&) = delete;
+  // Candidates with their links near the object: seeds annealed for a few steps, the best n
+  // kept, their Eq. 23 terms current.
+  std::vector<Grasp> annealed(std::size_t n) const {
+    std::vector<Grasp> g = planner.seedGrasps(ps, 2000, 5);
+    optimisers::SimulatedAnnealingOptions sa;
+    sa.steps = 30;
+    sa.selection_steps = {1};
+    sa.keep_fraction = 0.05;
+    optimisers::SimulatedAnnealing(sa).optimise(objective, g, 9);
+    if (g.size() > n) g.resize(n);
+    objective.evaluateLikelihood(g);
+    return g;
+  }
+};
 
 // Checks that a refinement kept every candidate's likelihood (each keeps the best point it saw)
 // and returns how many it raised by more than 0.1 nat.
@@ -93,13 +108,12 @@ int improvedWithoutLoss(const std::vector<Grasp>& before, const std::vector<Gras
 // 1e-3 of the largest entry plus 0.05, which is far below the entries themselves (hundreds to
 // thousands): a wrong sign, axis or Jacobian misses it by tens (checked by mutation).
 TEST(Gradient, MatchesFiniteDifferencesOfEq23) {
-  const Planner planner = scene().planner();
-  const PlanningScene ps = planner.buildScene(scene().model, scene().features, 4);
-  const Objective objective(ps, planner.experts(), planner.options().objective);
+  const Problem pb;
+  const Objective& objective = pb.objective;
   ASSERT_TRUE(objective.differentiable());
-  const std::vector<Grasp> grasps = annealed(planner, ps, objective, 12);
+  const std::vector<Grasp> grasps = pb.annealed(12);
   ASSERT_EQ(grasps.size(), 12u);
-  const Hand& hand = planner.hand();
+  const Hand& hand = pb.planner.hand();
   const optimisers::LocalBounds bounds;
   Rng rng(17, 0);
   int informative = 0;
@@ -153,11 +167,9 @@ TEST(Gradient, MatchesFiniteDifferencesOfEq23) {
 TEST(Gradient, LbfgsRefinementNeverLosesAndIsThreadIndependent) {
   std::vector<Grasp> results[2], start;
   for (int threads = 1; threads <= 2; ++threads) {
-    const Planner planner = scene().planner(threads);
-    const PlanningScene ps = planner.buildScene(scene().model, scene().features, 4);
-    const Objective objective(ps, planner.experts(), planner.options().objective);
-    std::vector<Grasp> g = annealed(planner, ps, objective, 40);
-    objective.evaluateLikelihood(g);
+    const Problem pb(threads);
+    const Objective& objective = pb.objective;
+    std::vector<Grasp> g = pb.annealed(40);
     if (threads == 1) start = g;
     optimisers::NloptRefinementOptions o;
     o.algorithm = "lbfgs";
@@ -187,13 +199,12 @@ TEST(Gradient, RefusedWhereAnExpertOfEq23GivesNone) {
            {std::make_shared<experts::ContactExpert>(), std::make_shared<experts::ConfigurationExpert>(),
             std::make_shared<experts::EnclosureExpert>(eo)},
            {std::make_shared<experts::ContactExpert>(bounded), std::make_shared<experts::ConfigurationExpert>()}}) {
-    const Planner planner = scene().planner(1, extra);
-    const PlanningScene ps = planner.buildScene(scene().model, scene().features, 4);
-    const Objective objective(ps, planner.experts(), planner.options().objective);
+    const Problem pb(1, extra);
+    const Objective& objective = pb.objective;
     std::vector<std::string> missing;
     EXPECT_FALSE(objective.differentiable(&missing));
     ASSERT_EQ(missing.size(), 1u);
-    std::vector<Grasp> g = planner.seedGrasps(ps, 20, 5);
+    std::vector<Grasp> g = pb.planner.seedGrasps(pb.ps, 20, 5);
     optimisers::NloptRefinementOptions o;
     o.algorithm = "lbfgs";
     try {
@@ -212,11 +223,9 @@ TEST(Gradient, RefusedWhereAnExpertOfEq23GivesNone) {
 // far fewer evaluations of Eq. 23 than with central differences (2n + 1 per iteration) for the
 // same iterations.
 TEST(Gradient, CeresAnalyticJacobianRefines) {
-  const Planner planner = scene().planner();
-  const PlanningScene ps = planner.buildScene(scene().model, scene().features, 4);
-  const Objective objective(ps, planner.experts(), planner.options().objective);
-  std::vector<Grasp> start = annealed(planner, ps, objective, 30);
-  objective.evaluateLikelihood(start);
+  const Problem pb;
+  const Objective& objective = pb.objective;
+  const std::vector<Grasp> start = pb.annealed(30);
   std::size_t evaluations[2] = {0, 0};
   for (const bool analytic : {false, true}) {
     optimisers::CeresRefinementOptions o;
@@ -233,11 +242,9 @@ TEST(Gradient, CeresAnalyticJacobianRefines) {
 // NLopt's other gradient algorithms run on the same gradient: each keeps its candidates' best
 // points and improves some of them.
 TEST(Gradient, EveryNloptGradientAlgorithmRefines) {
-  const Planner planner = scene().planner();
-  const PlanningScene ps = planner.buildScene(scene().model, scene().features, 4);
-  const Objective objective(ps, planner.experts(), planner.options().objective);
-  std::vector<Grasp> start = annealed(planner, ps, objective, 12);
-  objective.evaluateLikelihood(start);
+  const Problem pb;
+  const Objective& objective = pb.objective;
+  const std::vector<Grasp> start = pb.annealed(12);
   for (const std::string algorithm : {"slsqp", "mma", "ccsaq"}) {
     optimisers::NloptRefinementOptions o;
     o.algorithm = algorithm;
