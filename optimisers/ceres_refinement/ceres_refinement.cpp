@@ -37,10 +37,14 @@ struct Residual {
   mutable Grasp best_grasp;
   mutable std::exception_ptr error;
 
-  bool operator()(double const* const* x, double* residual) const {
+  bool operator()(double const* const* x, double* residual) const { return evaluate(x[0], residual, nullptr, nullptr); }
+
+  // r = sqrt(2 (m - v)) at x, keeping the best point seen; with `dx`, also dv/dx there (`world`
+  // its scratch). False where v is not finite or the objective threw (kept in `error`).
+  bool evaluate(const double* x, double* residual, std::vector<double>* dx, std::vector<double>* world) const {
     try {
-      Grasp g = param->apply(x[0]);
-      const double v = logLikelihoodOf(*objective, g, cache);
+      Grasp g = param->apply(x);
+      const double v = dx ? logLikelihoodGradientOf(*objective, *param, x, g, cache, *world, *dx) : logLikelihoodOf(*objective, g, cache);
       ++evaluations;
       if (!std::isfinite(v)) return false;
       if (v > best) {
@@ -65,30 +69,11 @@ class AnalyticResidual : public ceres::CostFunction {
     mutable_parameter_block_sizes()->push_back(n);
   }
   bool Evaluate(double const* const* x, double* residual, double** jacobians) const override {
-    Residual& d = *r_;
-    try {
-      Grasp g = d.param->apply(x[0]);
-      double v;
-      if (jacobians && jacobians[0]) {
-        v = logLikelihoodGradientOf(*d.objective, *d.param, x[0], g, d.cache, world_, dx_);
-      } else {
-        v = logLikelihoodOf(*d.objective, g, d.cache);
-      }
-      ++d.evaluations;
-      if (!std::isfinite(v)) return false;
-      if (v > d.best) {
-        d.best = v;
-        d.best_grasp = g;
-      }
-      const double r = std::sqrt(2.0 * std::max(0.0, d.m - v));
-      residual[0] = r;
-      if (jacobians && jacobians[0])
-        for (std::size_t i = 0; i < dx_.size(); ++i) jacobians[0][i] = r > 0 ? -dx_[i] / r : 0.0;
-      return true;
-    } catch (...) {
-      if (!d.error) d.error = std::current_exception();
-      return false;
-    }
+    const bool want = jacobians && jacobians[0];
+    if (!r_->evaluate(x[0], residual, want ? &dx_ : nullptr, &world_)) return false;
+    if (want)
+      for (std::size_t i = 0; i < dx_.size(); ++i) jacobians[0][i] = residual[0] > 0 ? -dx_[i] / residual[0] : 0.0;
+    return true;
   }
 
  private:
