@@ -16,6 +16,10 @@ poegrasp::ParamSchema schema() {
   s.addBool("normalised_densities", false)
       .withDoc("query densities as normalised densities (Eq. 21) instead of peak-1 kernels (the original; see docs/inference.md)");
   s.addInt("initial_candidates", 50000).range(1, 1e7).withDoc("seed grasps, total over all grasp types (Table 1)");
+  s.addDouble("seed_pilot_fraction", 0.0).range(0, 0.99)
+      .withDoc("share of the seeds drawn first, in equal shares, whose selection shares out the rest by type (not in the paper); 0: equal shares (Table 1)");
+  s.addDouble("seed_pilot_keep", 0.1).range(1e-6, 1).withDoc("the top fraction of the pilot whose type counts set the shares");
+  s.addDouble("seed_floor", 0.25).range(0, 1).withDoc("every type's least share of the seeds after the pilot, as a fraction of an equal share");
   s.addString("bandwidth", "silverman").oneOf({"silverman", "fixed"})
       .withDoc("query density position bandwidth: Silverman's rule (Sec. 4.1) or the contact model's sigma_p");
   s.addDouble("bandwidth_min", 0.002).range(1e-4, 1).withUnit("m")
@@ -41,6 +45,9 @@ std::shared_ptr<poegrasp::Component> make(const poegrasp::Params& p, poegrasp::B
   if (o.query.sigma_p_max < o.query.sigma_p_min) p.fail("bandwidth_max", "must be >= bandwidth_min");
   o.query.normalised = p.getBool("normalised_densities");
   o.initial_candidates = static_cast<int>(p.getInt("initial_candidates"));
+  o.seed_pilot_fraction = p.getDouble("seed_pilot_fraction");
+  o.seed_pilot_keep = p.getDouble("seed_pilot_keep");
+  o.seed_floor = p.getDouble("seed_floor");
   o.objective.normalisation = p.getString("normalisation") == "paper" ? poegrasp::ObjectiveOptions::Normalisation::Paper
                                                                       : poegrasp::ObjectiveOptions::Normalisation::Additive;
   o.objective.additive_p = p.getDouble("additive_p");

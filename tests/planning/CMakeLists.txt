@@ -1,7 +1,7 @@
 # Planning end to end (Sec. 4). The experts and the optimiser are compiled in directly so that
 # the tests exercise the same code as the plugins without going through the host.
 set(_p ${PROJECT_SOURCE_DIR})
-poegrasp_add_test(test_planning SOURCES test_normalisation.cpp test_transfer.cpp test_enclosure.cpp test_gradient.cpp
+poegrasp_add_test(test_planning SOURCES test_normalisation.cpp test_transfer.cpp test_enclosure.cpp test_gradient.cpp test_seeding.cpp
   ${_p}/experts/contact/contact_expert.cpp ${_p}/experts/configuration/configuration_expert.cpp
   ${_p}/experts/collision/collision_expert.cpp ${_p}/experts/enclosure/enclosure_expert.cpp ${_p}/optimisers/simulated_annealing/simulated_annealing.cpp
   ${_p}/optimisers/nlopt_refinement/nlopt_refinement.cpp ${_p}/optimisers/local/local_refinement.cpp

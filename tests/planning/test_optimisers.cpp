@@ -68,7 +68,7 @@ TEST(Optimisers, LocalRefinementsNeverLoseLikelihood) {
 }
 
 TEST(Optimisers, EveryChainRunsFromItsConfig) {
-  for (const std::string name : {"nlopt", "ceres", "lbfgs", "sa_nlopt", "sa_ceres", "sa_nlopt_fast", "sa_lbfgs_fast"}) {
+  for (const std::string name : {"nlopt", "ceres", "lbfgs", "sa_nlopt", "sa_ceres", "sa_nlopt_fast", "sa_lbfgs_fast", "sa_lbfgs_pilot"}) {
     const ComponentGraph g = scene().graph(name);
     const auto planner = g.instantiateAs<Planner>("planner");
     const PlanResult r = planner->plan(scene().model, scene().features, 7);

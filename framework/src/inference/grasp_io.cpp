@@ -55,7 +55,7 @@ std::string graspsToJson(const GraspsFile& f) {
                       {"candidates_in", r.candidates_in},
                       {"candidates_out", r.candidates_out}});
   j["timings"]["stages"] = stages;
-  j["candidates"] = {{"final", f.candidates_final}, {"collision_free", f.candidates_collision_free}, {"returned", f.grasps.size()}};
+  j["candidates"] = {{"seeds_per_type", f.seeds_per_type}, {"final", f.candidates_final}, {"collision_free", f.candidates_collision_free}, {"returned", f.grasps.size()}};
   j["grasp_types"] = f.type_names;
   j["query_density_weight_sums"] = f.density_weight_sums;
   json grasps = json::array();
@@ -125,6 +125,7 @@ GraspsFile loadGrasps(const std::string& path) {
     }
     f.candidates_final = j.at("candidates").at("final");
     f.candidates_collision_free = j.at("candidates").at("collision_free");
+    f.seeds_per_type = j.at("candidates").value("seeds_per_type", std::vector<std::size_t>{});
     f.type_names = j.value("grasp_types", std::vector<std::string>{});
     f.density_weight_sums = j.value("query_density_weight_sums", std::vector<std::vector<double>>{});
     f.config_yaml = j.value("config", "");

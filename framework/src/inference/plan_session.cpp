@@ -80,6 +80,7 @@ GraspsFile runPlan(const PlanSetup& setup, std::shared_ptr<const ModelFile> mode
   f.stages = result.stages;
   for (const auto& t : model->types) f.type_names.push_back(t.name);
   f.density_weight_sums = result.density_weight_sums;
+  f.seeds_per_type = result.seeds_per_type;
   f.grasps = result.grasps;
   return f;
 }

@@ -22,6 +22,9 @@ void PlannerOptions::validate() const {
   if (!(cluster_position >= 0)) throw InputError("planner 'cluster_position': must be >= 0 m");
   if (!(cluster_angle >= 0 && cluster_angle <= M_PI)) throw InputError("planner 'cluster_angle': must be in [0, pi] rad");
   if (max_output < 1) throw InputError("planner 'max_output': must be >= 1");
+  if (!(seed_pilot_fraction >= 0 && seed_pilot_fraction < 1)) throw InputError("planner 'seed_pilot_fraction': must be in [0, 1)");
+  if (!(seed_pilot_keep > 0 && seed_pilot_keep <= 1)) throw InputError("planner 'seed_pilot_keep': must be in (0, 1]");
+  if (!(seed_floor >= 0 && seed_floor <= 1)) throw InputError("planner 'seed_floor': must be in [0, 1]");
 }
 
 Planner::Planner(std::shared_ptr<const Hand> hand, std::vector<std::shared_ptr<const Expert>> experts,
@@ -68,24 +71,47 @@ PlanningScene Planner::buildScene(std::shared_ptr<const ModelFile> model, const 
   return scene;
 }
 
-std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, std::uint64_t seed) const {
+// The types that can be seeded: those with at least one contact model.
+static std::vector<int> seedableTypes(const PlanningScene& scene) {
   std::vector<int> types;
   for (int g = 0; g < scene.numTypes(); ++g)
     if (!scene.densities[static_cast<std::size_t>(g)].empty()) types.push_back(g);
   if (types.empty()) throw InputError("planner: the model has no grasp type with a contact model");
+  return types;
+}
+
+std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, std::uint64_t seed) const {
+  const std::vector<int> types = seedableTypes(scene);
   const std::size_t per_type = std::max<std::size_t>(1, static_cast<std::size_t>(total) / types.size());
-  std::vector<Grasp> out(per_type * types.size());
+  std::vector<std::size_t> counts(static_cast<std::size_t>(scene.numTypes()), 0);
+  for (int g : types) counts[static_cast<std::size_t>(g)] = per_type;
+  return seedGrasps(scene, counts, seed, 0);
+}
+
+std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, const std::vector<std::size_t>& counts,
+                                       std::uint64_t seed, std::size_t first_id) const {
+  if (counts.size() != static_cast<std::size_t>(scene.numTypes()))
+    throw InternalError("planner: seed counts for " + std::to_string(counts.size()) + " types, the scene has " +
+                        std::to_string(scene.numTypes()));
+  // type_of[k]: the type of seed k, types in order, so equal counts give seedGrasps(total)'s list.
+  std::vector<int> type_of;
+  for (std::size_t g = 0; g < counts.size(); ++g) {
+    if (counts[g] > 0 && scene.densities[g].empty())
+      throw InternalError("planner: seeds asked of grasp type " + std::to_string(g) + ", which has no contact model");
+    type_of.insert(type_of.end(), counts[g], static_cast<int>(g));
+  }
+  std::vector<Grasp> out(type_of.size());
   const Hand& hand = *hand_;
   Objective runner(scene, {}, options_.objective);
   runner.parallelFor(out.size(), [&](std::size_t b, std::size_t e) {
     std::vector<Pose> poses, world;
     for (std::size_t k = b; k < e; ++k) {
-      const int g = types[k / per_type];
+      const int g = type_of[k];
       const auto& dens = scene.densities[static_cast<std::size_t>(g)];
       Grasp& grasp = out[k];
       grasp.type = g;
-      grasp.id = k;
-      Rng rng(seed, k);
+      grasp.id = first_id + k;
+      Rng rng(seed, first_id + k);
       // The table is known (z = table_height): a seed through it is drawn again (up to 50
       // times), so that the final list keeps Table 1's candidate counts off the table.
       for (int attempt = 0; attempt < 50; ++attempt) {
@@ -105,6 +131,47 @@ std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, int total, st
     }
   });
   return out;
+}
+
+std::vector<Grasp> Planner::initialCandidates(const PlanningScene& scene, const Objective& objective,
+                                              std::uint64_t seed) const {
+  const int pilot = static_cast<int>(std::lround(options_.seed_pilot_fraction * options_.initial_candidates));
+  if (pilot <= 0) return seedGrasps(scene, options_.initial_candidates, seed);
+  // The pilot: equal shares, then a selection step of Alg. 2 (Eq. 24-26, the collision expert
+  // where it can change what is kept) on a copy. Types whose seeds rarely survive a selection
+  // rarely reach the final top either, so the rest of the budget goes where the first selection
+  // would keep it; the floor keeps every type explored (the second-best type's grasp is used).
+  const std::vector<int> types = seedableTypes(scene);
+  std::vector<Grasp> grasps = seedGrasps(scene, pilot, seed);
+  // At least one seed per type: a pilot of tiny budgets may be all there is.
+  if (grasps.size() >= static_cast<std::size_t>(options_.initial_candidates)) return grasps;
+  std::vector<Grasp> kept = grasps;
+  objective.evaluateLikelihood(kept);
+  const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options_.seed_pilot_keep * kept.size())));
+  objective.selectTop(kept, keep);
+  std::vector<double> share(static_cast<std::size_t>(scene.numTypes()), 0.0);
+  for (const Grasp& g : kept) share[static_cast<std::size_t>(g.type)] += 1.0;
+  // counts[g] = floor part + proportional part, by largest remainders (ties to the lower type),
+  // so the counts add up to the rest exactly and depend only on the pilot's outcome.
+  const std::size_t rest = static_cast<std::size_t>(options_.initial_candidates) - grasps.size();
+  const double floor_each = options_.seed_floor * static_cast<double>(rest) / static_cast<double>(types.size());
+  std::vector<double> want(share.size(), 0.0);
+  for (int g : types)
+    want[static_cast<std::size_t>(g)] = floor_each + (static_cast<double>(rest) - floor_each * static_cast<double>(types.size())) *
+                                                         share[static_cast<std::size_t>(g)] / static_cast<double>(kept.size());
+  std::vector<std::size_t> counts(share.size(), 0);
+  std::size_t given = 0;
+  for (int g : types) given += counts[static_cast<std::size_t>(g)] = static_cast<std::size_t>(std::floor(want[static_cast<std::size_t>(g)]));
+  std::vector<int> by_remainder = types;
+  std::stable_sort(by_remainder.begin(), by_remainder.end(), [&](int a, int b) {
+    return want[static_cast<std::size_t>(a)] - std::floor(want[static_cast<std::size_t>(a)]) >
+           want[static_cast<std::size_t>(b)] - std::floor(want[static_cast<std::size_t>(b)]);
+  });
+  for (std::size_t i = 0; given < rest && !by_remainder.empty(); ++i, ++given)
+    ++counts[static_cast<std::size_t>(by_remainder[i % by_remainder.size()])];
+  std::vector<Grasp> more = seedGrasps(scene, counts, seed ^ 0x94D049BB133111EBULL, grasps.size());
+  grasps.insert(grasps.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+  return grasps;
 }
 
 std::vector<Waypoint> Planner::approachPath(const GraspTypeModel& type, const Grasp& g) const {
@@ -143,9 +210,15 @@ PlanResult Planner::plan(std::shared_ptr<const ModelFile> model, const FeatureCl
   const Objective objective(scene, experts_, options_.objective);
   const double prepared_s = since(t1);
   const auto t_seeds = Clock::now();
-  std::vector<Grasp> grasps = seedGrasps(scene, options_.initial_candidates, seed ^ 0x2545F4914F6CDD1DULL);
-  log::info("optimising " + std::to_string(grasps.size()) + " seed grasps (experts prepared in " + std::to_string(prepared_s) +
-            " s, seeds drawn in " + std::to_string(since(t_seeds)) + " s)");
+  std::vector<Grasp> grasps = initialCandidates(scene, objective, seed ^ 0x2545F4914F6CDD1DULL);
+  result.seeds_per_type.assign(static_cast<std::size_t>(scene.numTypes()), 0);
+  for (const Grasp& g : grasps) ++result.seeds_per_type[static_cast<std::size_t>(g.type)];
+  std::string per_type;
+  for (std::size_t g = 0; g < result.seeds_per_type.size(); ++g)
+    per_type += (g ? ", " : "") + model->types[g].name + " " + std::to_string(result.seeds_per_type[g]);
+  log::info("optimising " + std::to_string(grasps.size()) + " seed grasps (" + per_type + "; experts prepared in " +
+            std::to_string(prepared_s) + " s, seeds drawn in " + std::to_string(since(t_seeds)) + " s" +
+            (options_.seed_pilot_fraction > 0 ? ", a pilot's share included" : "") + ")");
   std::uint64_t stage_seed = seed;
   for (const auto& opt : chain_) {
     interrupt::throwIfRequested();

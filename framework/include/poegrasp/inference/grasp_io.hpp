@@ -28,6 +28,7 @@ struct GraspsFile {
   /// Raw weight sum of every query density, [type][contact model] (Alg. 1's sum of M_i(r)):
   /// how well the object's curvatures match each contact model.
   std::vector<std::vector<double>> density_weight_sums;
+  std::vector<std::size_t> seeds_per_type;  ///< initial candidates of each type, in grasp_types order
   std::vector<PlannedGrasp> grasps;  ///< ranked, best first
 };
 
