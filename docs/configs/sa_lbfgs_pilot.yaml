@@ -20,8 +20,8 @@ components:
   collision:
     class: collision_expert
   select:
-    class: simulated_annealing
-    params: {steps: 1, selection_steps: [1], keep_fraction: 0.1}
+    class: selection
+    params: {keep_fraction: 0.1}
   climb:
     class: nlopt_refinement
     params: {algorithm: lbfgs, max_evaluations: 6, max_candidates: 750}

@@ -2,6 +2,7 @@
 // local refinements never lose likelihood: each candidate keeps the best point it saw.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -76,6 +77,36 @@ TEST(Optimisers, EveryChainRunsFromItsConfig) {
     EXPECT_FALSE(r.stages.empty()) << name;
     for (const auto& p : r.grasps) EXPECT_TRUE(std::isfinite(p.grasp.log_normalised)) << name;
   }
+}
+
+// Alg. 2's selection step alone (the `selection` plugin, the first stage of sa_lbfgs_pilot.yaml)
+// keeps what evaluating every seed with the collision expert, ranking by Eq. 26 and truncating
+// keeps: the same grasps in the same order with the same values.
+TEST(Optimisers, SelectionKeepsTheBestByEq26) {
+  const ComponentGraph g = scene().graph("sa_lbfgs_pilot");
+  const auto planner = g.instantiateAs<Planner>("planner");
+  const auto select = g.instantiateAs<Optimiser>("select");
+  const PlanningScene ps = planner->buildScene(scene().model, scene().features, 4);
+  const Objective objective(ps, planner->experts(), planner->options().objective);
+  const std::vector<Grasp> seeds = planner->seedGrasps(ps, 205, 5);
+  std::vector<Grasp> ref = seeds;
+  objective.evaluateSelection(ref);
+  std::stable_sort(ref.begin(), ref.end(), [](const Grasp& a, const Grasp& b) {
+    return a.log_normalised != b.log_normalised ? a.log_normalised > b.log_normalised : a.id < b.id;
+  });
+  ref.resize(21);  // ceil(0.1 * 205)
+  std::vector<Grasp> out = seeds;
+  const OptimiserReport r = select->optimise(objective, out, 1);
+  EXPECT_EQ(r.name, "selection");
+  EXPECT_EQ(r.candidates_in, seeds.size());
+  EXPECT_EQ(r.evaluations, seeds.size());
+  ASSERT_EQ(out.size(), ref.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    EXPECT_EQ(out[k].id, ref[k].id) << k;
+    EXPECT_EQ(out[k].log_normalised, ref[k].log_normalised) << k;
+    EXPECT_EQ(out[k].log_likelihood, ref[k].log_likelihood) << k;
+  }
+  EXPECT_GT(out.front().log_normalised, out.back().log_normalised);
 }
 
 // Every config graph shipped in docs/configs (the ones docs/results.md and docs/performance.md

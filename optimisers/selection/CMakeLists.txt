@@ -1,0 +1,1 @@
+poegrasp_add_plugin(selection SOURCES selection.cpp plugin.cpp)
