@@ -281,7 +281,8 @@ ConfigurationModel configModel() {
   }
   return ConfigurationModel(k, w, 0.015708, a);
 }
-// The configuration density (Eq. 16) near its kernels: the ball tree (mode 0), every kernel (1),
+// The configuration density (Eq. 16) near its kernels: the fast path (mode 0: the runs of a
+// learned model, ConfigurationModel::runCount), every kernel (1),
 // and its gradient (2: ConfigurationModel::logDensityGradient), on the same configurations.
 void configuration(benchmark::State& st, int mode) {
   const ConfigurationModel m = configModel();

@@ -276,14 +276,30 @@ TEST(ConfigurationModelFast, MatchesReferenceNearAndFarFromTheCurve) {
     kernels.push_back(h);
     w.push_back(std::exp(-(h - a).squaredNorm()));
   }
-  const ConfigurationModel m(kernels, w, 0.015708, a);
-  for (int i = 0; i < 300; ++i) {
-    Eigen::VectorXd q = kernels[rng.index(kernels.size())];
-    const double spread = i < 100 ? 0.01 : (i < 200 ? 0.05 : 0.5);  // on, near and far from the curve
-    for (int j = 0; j < dim; ++j) q[j] += spread * rng.normal();
-    const double ref = m.logDensityReference(q);
-    EXPECT_NEAR(m.logDensity(q), ref, 1e-7) << "spread " << spread;
-    EXPECT_NEAR(m.logDensity(q.data()), ref, 1e-7);
+  // The clamped segment is a few runs of collinear kernels (the runs path); the same kernels
+  // moved off their line by 1e-6 rad are not (the ball tree). Both against the reference.
+  std::vector<Eigen::VectorXd> jittered = kernels;
+  for (auto& k : jittered)
+    for (int i = 0; i < dim; ++i) k[i] += 1e-6 * rng.normal();
+  const ConfigurationModel runs(kernels, w, 0.015708, a), tree(jittered, w, 0.015708, a);
+  EXPECT_GE(runs.runCount(), 2u);
+  EXPECT_LE(runs.runCount(), 2u * dim + 1);
+  EXPECT_EQ(tree.runCount(), 0u);
+  for (const ConfigurationModel* m : {&runs, &tree}) {
+    for (int i = 0; i < 300; ++i) {
+      Eigen::VectorXd q = kernels[rng.index(kernels.size())];
+      const double spread = i < 100 ? 0.01 : (i < 200 ? 0.05 : 0.5);  // on, near and far from the curve
+      for (int j = 0; j < dim; ++j) q[j] += spread * rng.normal();
+      const double ref = m->logDensityReference(q);
+      EXPECT_NEAR(m->logDensity(q), ref, 1e-7) << "spread " << spread << " runs " << m->runCount();
+      EXPECT_NEAR(m->logDensity(q.data()), ref, 1e-7);
+    }
+    // At a kernel and halfway between two: where the window's edges matter least and most.
+    for (std::size_t k = 0; k + 1 < kernels.size(); k += 37) {
+      const Eigen::VectorXd mid = 0.5 * (kernels[k] + kernels[k + 1]);
+      EXPECT_NEAR(m->logDensity(kernels[k]), m->logDensityReference(kernels[k]), 1e-7) << k;
+      EXPECT_NEAR(m->logDensity(mid), m->logDensityReference(mid), 1e-7) << k;
+    }
   }
 }
 

@@ -4,6 +4,8 @@
 #include "poegrasp/core/error.hpp"
 #include "poegrasp/hand/urdf_hand.hpp"
 #include "poegrasp/learning/configuration_model.hpp"
+#include "poegrasp/learning/demonstration.hpp"
+#include "poegrasp/learning/learner.hpp"
 
 using namespace poegrasp;
 
@@ -100,5 +102,25 @@ TEST(ConfigurationModel, BadOptionsAndJointCountsAreErrors) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("20 entries"), std::string::npos);
+  }
+}
+
+// The shipped demonstrations' configuration models (Eq. 14's line, clamped where a joint meets a
+// limit) take the runs path of logDensity, which equals the reference along and off the path.
+TEST(ConfigurationModel, ShippedModelsTakeTheRunsPathAndMatchTheReference) {
+  Fixture f;
+  Rng rng(4);
+  for (const auto& path : shippedDemonstrationPaths()) {
+    const Demonstration demo = loadDemonstration(path, 20);
+    const ConfigurationModel c = learnConfigurationModel(*f.hand, f.hand->clampAndCouple(demo.pregrasp().joints),
+                                                         f.hand->clampAndCouple(demo.grasp().joints), ConfigurationModelOptions{});
+    EXPECT_GE(c.runCount(), 1u) << path;
+    for (int i = 0; i < 200; ++i) {
+      Eigen::VectorXd q = c.kernels()[rng.index(c.kernels().size())];
+      const double spread = i < 100 ? 0.01 : 0.05;
+      for (int j = 0; j < q.size(); ++j) q[j] += rng.normal(0.0, spread);
+      q = f.hand->clampAndCouple(q);
+      EXPECT_NEAR(c.logDensity(q), c.logDensityReference(q), 1e-7) << path;
+    }
   }
 }

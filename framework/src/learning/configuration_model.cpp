@@ -59,6 +59,131 @@ void ConfigurationModel::buildIndex() {
   centres_.clear();
   deltas_.clear();
   if (n > 0) buildBall(0, static_cast<std::uint32_t>(n));
+  // Runs: greedily, each as long as its kernels stay within 1e-12 rad a joint of the line
+  // through its first two (the leaves' test above; replacing the kernels by the line moves a
+  // term by less than 1e-8).
+  runs_.clear();
+  for (std::size_t b = 0; b < n && runs_.size() <= kMaxRuns;) {
+    Run r;
+    r.begin = static_cast<std::uint32_t>(b);
+    r.delta = static_cast<std::uint32_t>(deltas_.size());
+    deltas_.resize(deltas_.size() + d, 0.0);
+    double* dl = deltas_.data() + r.delta;
+    std::size_t e = b + 1;
+    if (e < n) {
+      for (std::size_t i = 0; i < d; ++i) dl[i] = flat_[e * d + i] - flat_[b * d + i];
+      while (e < n) {
+        bool on = true;
+        for (std::size_t i = 0; on && i < d; ++i)
+          on = std::abs(flat_[e * d + i] - (flat_[b * d + i] + static_cast<double>(e - b) * dl[i])) <= 1e-12;
+        if (!on) break;
+        ++e;
+      }
+    }
+    if (e == b + 1) std::fill(dl, dl + d, 0.0);  // a single kernel
+    r.size = static_cast<std::uint32_t>(e - b);
+    r.delta2 = 0.0;
+    for (std::size_t i = 0; i < d; ++i) r.delta2 += dl[i] * dl[i];
+    r.max_log_w = -std::numeric_limits<double>::infinity();
+    for (std::size_t j = b; j < e; ++j) r.max_log_w = std::max(r.max_log_w, log_w_[j]);
+    runs_.push_back(r);
+    b = e;
+  }
+  if (runs_.size() > kMaxRuns) runs_.clear();
+}
+
+namespace {
+// Adds the terms t[0..m) to (best, sum), sum being the sum of e^{t - best} over the terms kept:
+// a new best rescales the sum once; the exps of the terms within kPruneLog of the best are taken
+// in one loop that vectorises (expNonPositive has no branches) and added in order.
+inline void addTerms(const double* t, std::uint32_t m, double prune, double& best, double& sum) {
+  if (m == 0) return;
+  double x[64];
+  double mx = t[0];
+  for (std::uint32_t j = 1; j < m; ++j) mx = std::max(mx, t[j]);
+  if (mx > best) {
+    sum = sum > 0 ? sum * std::exp(best - mx) : 0.0;
+    best = mx;
+  }
+  const double lo = best - prune;
+  for (std::uint32_t j = 0; j < m; ++j) x[j] = t[j] >= lo ? expNonPositive(t[j] - best) : 0.0;
+  for (std::uint32_t j = 0; j < m; ++j) sum += x[j];
+}
+}  // namespace
+
+// Compiled for AVX2 and AVX-512 as well (core/simd.hpp).
+POEGRASP_HOT_CLONES double ConfigurationModel::logDensityRuns(const double* q) const {
+  const std::size_t d = static_cast<std::size_t>(dimension());
+  // Per run: s(j) = |q - k_begin - j delta|^2 = s0 - 2 j e0 + j^2 |delta|^2, least at j = e0 /
+  // |delta|^2 (clamped to the run), so no term of the run exceeds max_log_w - s_min / (2 sigma^2).
+  struct Item {
+    double bound, s0, e0;
+    std::uint32_t run;
+  };
+  Item items[kMaxRuns];
+  std::size_t count = 0;
+  for (std::uint32_t r = 0; r < runs_.size(); ++r) {
+    const Run& run = runs_[r];
+    const double* k = flat_.data() + static_cast<std::size_t>(run.begin) * d;
+    const double* dl = deltas_.data() + run.delta;
+    double s0 = 0.0, e0 = 0.0;
+    for (std::size_t i = 0; i < d; ++i) {
+      const double x = q[i] - k[i];
+      s0 += x * x;
+      e0 += x * dl[i];
+    }
+    double smin = s0;
+    if (run.delta2 > 0) {
+      const double j = std::clamp(e0 / run.delta2, 0.0, static_cast<double>(run.size - 1));
+      smin = s0 - j * (2.0 * e0 - j * run.delta2);
+    }
+    // Rounding margin: the bound must never exclude a term the exact distance would keep.
+    smin = std::max(0.0, smin - 1e-12 * (1.0 + s0));
+    Item it{run.max_log_w - smin * inv2s2_, s0, e0, r};
+    std::size_t at = count++;
+    for (; at > 0 && items[at - 1].bound < it.bound; --at) items[at] = items[at - 1];  // best bound first
+    items[at] = it;
+  }
+  double best = -std::numeric_limits<double>::infinity(), sum = 0.0;
+  for (std::size_t n = 0; n < count; ++n) {
+    const Item& it = items[n];
+    if (it.bound < best - kPruneLog) break;  // sorted: no later run can reach the window either
+    const Run& run = runs_[it.run];
+    const double* lw = log_w_.data() + run.begin;
+    auto s_at = [&](double j) { return std::max(0.0, it.s0 - j * (2.0 * it.e0 - j * run.delta2)); };
+    std::uint32_t lo = 0, hi = run.size - 1;
+    if (run.delta2 > 0 && run.size > 1) {
+      const double j0 = it.e0 / run.delta2;
+      if (best == -std::numeric_limits<double>::infinity()) {
+        // The first run: its term nearest the least distance sets a best to prune against.
+        const std::uint32_t jn = static_cast<std::uint32_t>(std::clamp(std::nearbyint(j0), 0.0, static_cast<double>(hi)));
+        const double t = lw[jn] - s_at(jn) * inv2s2_;
+        addTerms(&t, 1, kPruneLog, best, sum);
+        sum = 0.0;  // counted again below, in order
+      }
+      if (best > -std::numeric_limits<double>::infinity()) {
+        // s(j) = s_c + |delta|^2 (j - j0)^2 with s_c the line's least distance: the terms that can
+        // be within kPruneLog of the best have (j - j0)^2 <= (S - s_c) / |delta|^2, one index of
+        // margin each side for the rounding.
+        const double S = (run.max_log_w - (best - kPruneLog)) / inv2s2_;
+        const double sc = std::max(0.0, it.s0 - it.e0 * j0);
+        const double w = std::sqrt(std::max(0.0, S - sc) / run.delta2) + 1.0;
+        const double a = std::max(0.0, std::floor(j0 - w)), b = std::min(static_cast<double>(hi), std::ceil(j0 + w));
+        if (a > b) continue;
+        lo = static_cast<std::uint32_t>(a);
+        hi = static_cast<std::uint32_t>(b);
+      }
+    }
+    double t[64];
+    for (std::uint32_t j = lo; j <= hi;) {
+      const std::uint32_t m = std::min<std::uint32_t>(64, hi - j + 1);
+      for (std::uint32_t c = 0; c < m; ++c) t[c] = lw[j + c] - s_at(static_cast<double>(j + c)) * inv2s2_;
+      addTerms(t, m, kPruneLog, best, sum);
+      j += m;
+    }
+  }
+  if (!(sum > 0)) return -std::numeric_limits<double>::infinity();
+  return log_norm_ + best + std::log(sum);
 }
 
 int ConfigurationModel::buildBall(std::uint32_t begin, std::uint32_t end) {
@@ -124,6 +249,7 @@ double ConfigurationModel::logDensity(const Eigen::VectorXd& q) const {
 // Compiled for AVX2 and AVX-512 as well (core/simd.hpp), with the same values.
 POEGRASP_HOT_CLONES double ConfigurationModel::logDensity(const double* q) const {
   if (balls_.empty()) return -std::numeric_limits<double>::infinity();
+  if (!runs_.empty()) return logDensityRuns(q);
   const std::size_t d = static_cast<std::size_t>(dimension());
   // Branch and bound: best = the largest term seen; sum = sum of exp(term - best).
   double best = -std::numeric_limits<double>::infinity(), sum = 0.0;
@@ -146,11 +272,9 @@ POEGRASP_HOT_CLONES double ConfigurationModel::logDensity(const double* q) const
     if (it.bound < best - kPruneLog) continue;
     const Ball& b = balls_[static_cast<std::size_t>(it.node)];
     if (b.left < 0) {
-      // The leaf's terms first (no exps), then: a new best rescales the sum once, and the exps
-      // of the terms within kPruneLog of the best are taken in one loop that vectorises
-      // (expNonPositive has no branches) and added in order.
+      // The leaf's terms first (no exps), then addTerms.
       const std::uint32_t m = b.end - b.begin;
-      double t[kLeaf], x[kLeaf];
+      double t[kLeaf];
       if (b.delta != kNone) {
         // q - k_{j+1} = (q - k_j) - delta: with s_j = |q - k_j|^2 and e_j = (q - k_j).delta,
         // s_{j+1} = s_j - 2 e_j + |delta|^2 and e_{j+1} = e_j - |delta|^2.
@@ -175,15 +299,7 @@ POEGRASP_HOT_CLONES double ConfigurationModel::logDensity(const double* q) const
           t[j] = log_w_[b.begin + j] - s * inv2s2_;
         }
       }
-      double mx = t[0];
-      for (std::uint32_t j = 1; j < m; ++j) mx = std::max(mx, t[j]);
-      if (mx > best) {
-        sum = sum > 0 ? sum * std::exp(best - mx) : 0.0;
-        best = mx;
-      }
-      const double lo = best - kPruneLog;
-      for (std::uint32_t j = 0; j < m; ++j) x[j] = t[j] >= lo ? expNonPositive(t[j] - best) : 0.0;
-      for (std::uint32_t j = 0; j < m; ++j) sum += x[j];
+      addTerms(t, m, kPruneLog, best, sum);
       continue;
     }
     const double bl = bound(balls_[static_cast<std::size_t>(b.left)]);

@@ -34,7 +34,10 @@ class ConfigurationModel {
   /// kPruneLog below the best term found; the skipped mass is below K_C e^-kPruneLog of the
   /// value, so it equals logDensityReference() within K_C e^-25 (< 1e-7 for K_C <= 1e4) absolute.
   /// A run of evenly spaced collinear kernels costs O(D) plus O(1) a kernel instead of O(D) a
-  /// kernel. No allocation.
+  /// kernel. Where the whole model is at most kMaxRuns such runs (a learned model: Eq. 14's
+  /// line, broken only where a joint meets a limit), no tree: each run's squared distances are
+  /// a quadratic in the kernel's index, so only the window of kernels within kPruneLog of the
+  /// best term is visited, O(D) a run plus O(1) a kernel of the window. No allocation.
   double logDensity(const Eigen::VectorXd& q) const;
   /// Same on a raw joint array of dimension() entries.
   double logDensity(const double* q) const;
@@ -54,6 +57,9 @@ class ConfigurationModel {
   double sigma() const { return sigma_; }
   const Eigen::VectorXd& grasp() const { return grasp_; }
   int dimension() const { return static_cast<int>(grasp_.size()); }
+  /// How many runs of evenly spaced collinear kernels logDensity() visits (0: more than
+  /// kMaxRuns, and the ball tree serves).
+  std::size_t runCount() const { return runs_.size(); }
 
  private:
   std::vector<Eigen::VectorXd> kernels_;
@@ -74,6 +80,15 @@ class ConfigurationModel {
     double delta2 = 0.0;
   };
   static constexpr std::uint32_t kNone = 0xffffffffu;
+  // The kernels as runs of evenly spaced collinear kernels, k_{begin+j} = k_begin + j delta
+  // (empty where there would be more than kMaxRuns: the tree serves).
+  struct Run {
+    std::uint32_t begin = 0, size = 0, delta = 0;  // delta: offset into deltas_
+    double delta2 = 0.0, max_log_w = 0.0;
+  };
+  static constexpr std::size_t kMaxRuns = 32;
+  std::vector<Run> runs_;
+  double logDensityRuns(const double* q) const;
   void buildIndex();
   int buildBall(std::uint32_t begin, std::uint32_t end);
   std::vector<double> flat_, log_w_, centres_, deltas_;
