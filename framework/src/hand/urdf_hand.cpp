@@ -424,6 +424,7 @@ std::shared_ptr<UrdfHand> UrdfHand::fromString(const std::string& xml, const std
       s.origin_p = J.origin.p;
       s.origin_q = J.origin.q;
       s.axis = J.axis;
+      s.spin = s.origin_q * Quat(0.0, s.axis.x(), s.axis.y(), s.axis.z());
     } else {
       s.origin_p = L.fixed_offset.p;
       s.origin_q = L.fixed_offset.q;
@@ -456,17 +457,18 @@ void UrdfHand::forwardOne(const Pose& wrist, const double* q, Pose* out) const {
     Vec3 p = s.origin_p;
     Quat r = s.origin_q;
     if (s.type == 1) {
-      // Rotation by q about the unit axis, as a quaternion (cos q/2, sin q/2 axis).
+      // Rotation by q about the unit axis, (cos q/2, sin q/2 axis), after the origin's.
       const double h = 0.5 * q[s.joint];
-      const double sh = std::sin(h);
-      r = r * Quat(std::cos(h), sh * s.axis.x(), sh * s.axis.y(), sh * s.axis.z());
+      const double ch = std::cos(h), sh = std::sin(h);
+      r.coeffs() = ch * s.origin_q.coeffs() + sh * s.spin.coeffs();
     } else if (s.type == 2) {
       p += s.origin_q * (s.axis * q[s.joint]);
     }
     Pose& o = out[l];
     o.p = parent.p + parent.q * p;
+    // Products of unit quaternions stay unit to a few ulps a link (r is: origin_q and spin are
+    // orthogonal unit quaternions), so no normalisation, which was a sixth of this loop.
     o.q = parent.q * r;
-    o.q.normalize();
   }
 }
 

@@ -37,8 +37,11 @@ json poseJson(const Pose& p) { return json::array({p.p.x(), p.p.y(), p.p.z(), p.
 Pose poseFrom(const json& j) {
   const Quat q(j.at(3).get<double>(), j.at(4), j.at(5), j.at(6));
   // A zero quaternion is no rotation at all: it would silently give NaN frames downstream.
-  if (!(q.norm() > 1e-6)) throw InputError("a pose has a zero quaternion");
-  return Pose(Vec3(j.at(0), j.at(1), j.at(2)), q.normalized());
+  const double n = q.norm();
+  if (!(n > 1e-6)) throw InputError("a pose has a zero quaternion");
+  // Unit to rounding (as saved): kept as written, so a model loads bit for bit (normalising a
+  // normalised quaternion again may move its last bit); any other is normalised.
+  return Pose(Vec3(j.at(0), j.at(1), j.at(2)), std::abs(n - 1.0) <= 1e-14 ? q : q.normalized());
 }
 json vecJson(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
 Eigen::VectorXd vecFrom(const json& j) {

@@ -62,6 +62,9 @@ class UrdfHand final : public Hand {
     Vec3 origin_p = Vec3::Zero();
     Quat origin_q = Quat::Identity();
     Vec3 axis = Vec3::UnitZ();
+    /// origin_q * (0, axis): a revolute joint's rotation is origin_q * (cos q/2, sin q/2 axis)
+    /// = cos(q/2) origin_q + sin(q/2) spin, two scalings instead of a quaternion product.
+    Quat spin = Quat(0, 0, 0, 0);
   };
   const std::vector<Step>& steps() const { return steps_; }
 
