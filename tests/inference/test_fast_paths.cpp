@@ -259,6 +259,10 @@ TEST(QueryDensityFast, FarPoseGetsTheFloor) {
   EXPECT_EQ(d.logDensityReference(far), d.floorLog());
 }
 
+namespace {
+const std::vector<Eigen::VectorXd>& kernels_of(const ConfigurationModel& m) { return m.kernels(); }
+}  // namespace
+
 TEST(ConfigurationModelFast, MatchesReferenceNearAndFarFromTheCurve) {
   const int dim = 20;
   Rng rng(5);
@@ -293,6 +297,30 @@ TEST(ConfigurationModelFast, MatchesReferenceNearAndFarFromTheCurve) {
       const double ref = m->logDensityReference(q);
       EXPECT_NEAR(m->logDensity(q), ref, 1e-7) << "spread " << spread << " runs " << m->runCount();
       EXPECT_NEAR(m->logDensity(q.data()), ref, 1e-7);
+    }
+    // The gradient (the runs' windows, or every kernel) against the softmax over every kernel:
+    // d log C / dq = -sum_j s_j (q - k_j) / sigma^2.
+    for (int i = 0; i < 60; ++i) {
+      Eigen::VectorXd q = kernels[rng.index(kernels.size())];
+      for (int j = 0; j < dim; ++j) q[j] += (i < 30 ? 0.01 : 0.04) * rng.normal();
+      std::vector<double> t(kernels.size());
+      double top = -1e300;
+      for (std::size_t k = 0; k < kernels.size(); ++k) {
+        t[k] = std::log(m->weights()[k]) - (q - kernels_of(*m)[k]).squaredNorm() / (2 * 0.015708 * 0.015708);
+        top = std::max(top, t[k]);
+      }
+      Eigen::VectorXd want = Eigen::VectorXd::Zero(dim);
+      double z = 0.0;
+      for (std::size_t k = 0; k < kernels.size(); ++k) {
+        const double s = std::exp(t[k] - top);
+        z += s;
+        want -= s * (q - kernels_of(*m)[k]) / (0.015708 * 0.015708);
+      }
+      want /= z;
+      std::vector<double> got(dim);
+      const double v = m->logDensityGradient(q.data(), got.data());
+      EXPECT_NEAR(v, m->logDensityReference(q), 1e-7) << "runs " << m->runCount();
+      for (int j = 0; j < dim; ++j) EXPECT_NEAR(got[static_cast<std::size_t>(j)], want[j], 1e-6 * (1.0 + want.norm())) << j;
     }
     // At a kernel and halfway between two: where the window's edges matter least and most.
     for (std::size_t k = 0; k + 1 < kernels.size(); k += 37) {

@@ -326,6 +326,7 @@ double ConfigurationModel::logDensityReference(const Eigen::VectorXd& q) const {
 }
 
 double ConfigurationModel::logDensityGradient(const double* q, double* grad) const {
+  if (!runs_.empty()) return gradientRuns(q, grad);
   const std::size_t d = static_cast<std::size_t>(dimension()), n = kernels_.size();
   thread_local std::vector<double> terms;
   terms.resize(n);
@@ -352,6 +353,71 @@ double ConfigurationModel::logDensityGradient(const double* q, double* grad) con
   const double scale = 2.0 * inv2s2_ / sum;  // 1 / (sigma^2 sum)
   for (std::size_t i = 0; i < d; ++i) grad[i] *= scale;
   return log_norm_ + top + std::log(sum);
+}
+
+// logDensityGradient over the runs: the windows of logDensityRuns, and per run the sums A = sum
+// x_j and B = sum j x_j of its terms' weights x_j = e^{t_j - best}, so that its share of
+// sum_j x_j (q - k_j) is A (q - k_begin) - B delta (k_j = k_begin + j delta): O(D) a run, O(1) a
+// kernel of the window. The terms left out are more than kPruneLog below the best.
+POEGRASP_HOT_CLONES double ConfigurationModel::gradientRuns(const double* q, double* grad) const {
+  const std::size_t d = static_cast<std::size_t>(dimension());
+  for (std::size_t i = 0; i < d; ++i) grad[i] = 0.0;
+  double best = -std::numeric_limits<double>::infinity(), sum = 0.0;
+  for (const Run& run : runs_) {
+    // Every run's window against the best so far (no ordering: the value of
+    // logDensityGradient need not be logDensity's to the bit, only within its tolerance).
+    const double* k = flat_.data() + static_cast<std::size_t>(run.begin) * d;
+    const double* dl = deltas_.data() + run.delta;
+    double s0 = 0.0, e0 = 0.0;
+    for (std::size_t i = 0; i < d; ++i) {
+      const double x = q[i] - k[i];
+      s0 += x * x;
+      e0 += x * dl[i];
+    }
+    const double* lw = log_w_.data() + run.begin;
+    auto s_at = [&](double j) { return std::max(0.0, s0 - j * (2.0 * e0 - j * run.delta2)); };
+    std::uint32_t lo = 0, hi = run.size - 1;
+    if (run.delta2 > 0 && run.size > 1) {
+      const double j0 = e0 / run.delta2;
+      const std::uint32_t jn = static_cast<std::uint32_t>(std::clamp(std::nearbyint(j0), 0.0, static_cast<double>(hi)));
+      const double tn = lw[jn] - s_at(jn) * inv2s2_;
+      const double ref = std::max(best, tn);
+      if (ref > -std::numeric_limits<double>::infinity()) {
+        const double S = (run.max_log_w - (ref - kPruneLog)) / inv2s2_;
+        const double sc = std::max(0.0, s0 - e0 * j0);
+        const double w = std::sqrt(std::max(0.0, S - sc) / run.delta2) + 1.0;
+        const double a = std::max(0.0, std::floor(j0 - w)), b = std::min(static_cast<double>(hi), std::ceil(j0 + w));
+        if (a > b) continue;
+        lo = static_cast<std::uint32_t>(a);
+        hi = static_cast<std::uint32_t>(b);
+      }
+    }
+    double A = 0.0, B = 0.0;
+    for (std::uint32_t j = lo; j <= hi; ++j) {
+      const double t = lw[j] - s_at(static_cast<double>(j)) * inv2s2_;
+      if (t > best) {
+        const double f = sum > 0 ? std::exp(best - t) : 0.0;
+        sum *= f;
+        A *= f;
+        B *= f;
+        for (std::size_t i = 0; i < d; ++i) grad[i] *= f;
+        best = t;
+      }
+      if (t < best - kPruneLog) continue;
+      const double x = std::exp(t - best);
+      sum += x;
+      A += x;
+      B += x * j;
+    }
+    for (std::size_t i = 0; i < d; ++i) grad[i] -= A * (q[i] - k[i]) - B * dl[i];
+  }
+  if (!(sum > 0)) {
+    for (std::size_t i = 0; i < d; ++i) grad[i] = 0.0;
+    return -std::numeric_limits<double>::infinity();
+  }
+  const double scale = 2.0 * inv2s2_ / sum;  // 1 / (sigma^2 sum)
+  for (std::size_t i = 0; i < d; ++i) grad[i] *= scale;
+  return log_norm_ + best + std::log(sum);
 }
 
 Eigen::VectorXd ConfigurationModel::sample(Rng& rng) const {

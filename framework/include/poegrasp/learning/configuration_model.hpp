@@ -47,7 +47,8 @@ class ConfigurationModel {
   /// logDensityReference(q) and its gradient d log C / dq into grad[0 .. dimension()) (for
   /// gradient-based refinement): with s_j the kernels' softmax, -sum_j s_j (q - k_j) / sigma^2.
   /// Every kernel's distance; the exps of those within 40 nats of the largest term (the others
-  /// change the value and the gradient by less than K_C e^-40 relative).
+  /// change the value and the gradient by less than K_C e^-40 relative). On runs (runCount() >
+  /// 0) only logDensity's windows, within kPruneLog of the best (K_C e^-25 relative).
   double logDensityGradient(const double* q, double* grad) const;
   /// h_c ~ C: a kernel by weight plus N(0, sigma^2) per joint; the caller clamps and couples.
   Eigen::VectorXd sample(Rng& rng) const;
@@ -89,6 +90,7 @@ class ConfigurationModel {
   static constexpr std::size_t kMaxRuns = 32;
   std::vector<Run> runs_;
   double logDensityRuns(const double* q) const;
+  double gradientRuns(const double* q, double* grad) const;
   void buildIndex();
   int buildBall(std::uint32_t begin, std::uint32_t end);
   std::vector<double> flat_, log_w_, centres_, deltas_;
