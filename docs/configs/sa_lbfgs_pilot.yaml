@@ -6,7 +6,8 @@
 # `seed_pilot_keep`, `seed_floor`; not in the paper).
 # On a mug, the pinch with support fills the annealer's whole top 10 at most seeds; equal shares
 # give it 3,000 seeds, the pilot 6,000-8,600. On the one-view mug scene it reaches the one-view
-# annealing preset's median top-10 Eq. 26 value at 45 of seeds 1-50 (sa_lbfgs_fast.yaml: 36).
+# annealing preset's median top-10 Eq. 26 value at 44 of seeds 1-50 in 21.7-23.4 % of its
+# optimisation time (sa_lbfgs_fast.yaml: 36 of 50).
 poegrasp_config: 1
 components:
   hand:
