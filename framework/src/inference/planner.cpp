@@ -133,6 +133,24 @@ std::vector<Grasp> Planner::seedGrasps(const PlanningScene& scene, const std::ve
   return out;
 }
 
+// Whole counts for the types' real-valued wants (summing to `total`): each its floor, then one
+// more for the largest remainders (ties to the earlier type), so the counts add up to `total`
+// exactly and depend on nothing but the wants.
+static std::vector<std::size_t> apportion(const std::vector<double>& want, const std::vector<int>& types, std::size_t total) {
+  std::vector<std::size_t> counts(want.size(), 0);
+  std::size_t given = 0;
+  for (int g : types) {
+    counts[static_cast<std::size_t>(g)] = static_cast<std::size_t>(std::floor(want[static_cast<std::size_t>(g)]));
+    given += counts[static_cast<std::size_t>(g)];
+  }
+  std::vector<int> by_remainder = types;
+  auto remainder = [&](int g) { return want[static_cast<std::size_t>(g)] - std::floor(want[static_cast<std::size_t>(g)]); };
+  std::stable_sort(by_remainder.begin(), by_remainder.end(), [&](int a, int b) { return remainder(a) > remainder(b); });
+  for (std::size_t i = 0; given < total && !by_remainder.empty(); ++i, ++given)
+    ++counts[static_cast<std::size_t>(by_remainder[i % by_remainder.size()])];
+  return counts;
+}
+
 std::vector<Grasp> Planner::initialCandidates(const PlanningScene& scene, const Objective& objective,
                                               std::uint64_t seed) const {
   const int pilot = static_cast<int>(std::lround(options_.seed_pilot_fraction * options_.initial_candidates));
@@ -149,26 +167,21 @@ std::vector<Grasp> Planner::initialCandidates(const PlanningScene& scene, const 
   objective.evaluateLikelihood(kept);
   const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options_.seed_pilot_keep * kept.size())));
   objective.selectTop(kept, keep);
+  // Each type's count among the kept (all types alike if nothing was ranked).
   std::vector<double> share(static_cast<std::size_t>(scene.numTypes()), 0.0);
   for (const Grasp& g : kept) share[static_cast<std::size_t>(g.type)] += 1.0;
-  // counts[g] = floor part + proportional part, by largest remainders (ties to the lower type),
-  // so the counts add up to the rest exactly and depend only on the pilot's outcome.
+  double counted = static_cast<double>(kept.size());
+  if (kept.empty()) {
+    for (int g : types) share[static_cast<std::size_t>(g)] = 1.0;
+    counted = static_cast<double>(types.size());
+  }
+  // Each type: the floor, plus its share of what is left above the floors.
   const std::size_t rest = static_cast<std::size_t>(options_.initial_candidates) - grasps.size();
   const double floor_each = options_.seed_floor * static_cast<double>(rest) / static_cast<double>(types.size());
+  const double above = static_cast<double>(rest) - floor_each * static_cast<double>(types.size());
   std::vector<double> want(share.size(), 0.0);
-  for (int g : types)
-    want[static_cast<std::size_t>(g)] = floor_each + (static_cast<double>(rest) - floor_each * static_cast<double>(types.size())) *
-                                                         share[static_cast<std::size_t>(g)] / static_cast<double>(kept.size());
-  std::vector<std::size_t> counts(share.size(), 0);
-  std::size_t given = 0;
-  for (int g : types) given += counts[static_cast<std::size_t>(g)] = static_cast<std::size_t>(std::floor(want[static_cast<std::size_t>(g)]));
-  std::vector<int> by_remainder = types;
-  std::stable_sort(by_remainder.begin(), by_remainder.end(), [&](int a, int b) {
-    return want[static_cast<std::size_t>(a)] - std::floor(want[static_cast<std::size_t>(a)]) >
-           want[static_cast<std::size_t>(b)] - std::floor(want[static_cast<std::size_t>(b)]);
-  });
-  for (std::size_t i = 0; given < rest && !by_remainder.empty(); ++i, ++given)
-    ++counts[static_cast<std::size_t>(by_remainder[i % by_remainder.size()])];
+  for (int g : types) want[static_cast<std::size_t>(g)] = floor_each + above * share[static_cast<std::size_t>(g)] / counted;
+  const std::vector<std::size_t> counts = apportion(want, types, rest);
   std::vector<Grasp> more = seedGrasps(scene, counts, seed ^ 0x94D049BB133111EBULL, grasps.size());
   grasps.insert(grasps.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
   return grasps;
