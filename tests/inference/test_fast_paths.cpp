@@ -259,10 +259,6 @@ TEST(QueryDensityFast, FarPoseGetsTheFloor) {
   EXPECT_EQ(d.logDensityReference(far), d.floorLog());
 }
 
-namespace {
-const std::vector<Eigen::VectorXd>& kernels_of(const ConfigurationModel& m) { return m.kernels(); }
-}  // namespace
-
 TEST(ConfigurationModelFast, MatchesReferenceNearAndFarFromTheCurve) {
   const int dim = 20;
   Rng rng(5);
@@ -306,7 +302,7 @@ TEST(ConfigurationModelFast, MatchesReferenceNearAndFarFromTheCurve) {
       std::vector<double> t(kernels.size());
       double top = -1e300;
       for (std::size_t k = 0; k < kernels.size(); ++k) {
-        t[k] = std::log(m->weights()[k]) - (q - kernels_of(*m)[k]).squaredNorm() / (2 * 0.015708 * 0.015708);
+        t[k] = std::log(m->weights()[k]) - (q - m->kernels()[k]).squaredNorm() / (2 * 0.015708 * 0.015708);
         top = std::max(top, t[k]);
       }
       Eigen::VectorXd want = Eigen::VectorXd::Zero(dim);
@@ -314,7 +310,7 @@ TEST(ConfigurationModelFast, MatchesReferenceNearAndFarFromTheCurve) {
       for (std::size_t k = 0; k < kernels.size(); ++k) {
         const double s = std::exp(t[k] - top);
         z += s;
-        want -= s * (q - kernels_of(*m)[k]) / (0.015708 * 0.015708);
+        want -= s * (q - m->kernels()[k]) / (0.015708 * 0.015708);
       }
       want /= z;
       std::vector<double> got(dim);

@@ -163,6 +163,8 @@ std::vector<Grasp> Planner::initialCandidates(const PlanningScene& scene, const 
   std::vector<Grasp> grasps = seedGrasps(scene, pilot, seed);
   // At least one seed per type: a pilot of tiny budgets may be all there is.
   if (grasps.size() >= static_cast<std::size_t>(options_.initial_candidates)) return grasps;
+  // Evaluated on a copy: an optimiser takes its candidates as poses and evaluates them itself,
+  // so the pilot's seeds are evaluated twice (a tenth to a fifth of the seeds, where used).
   std::vector<Grasp> kept = grasps;
   objective.evaluateLikelihood(kept);
   const std::size_t keep = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options_.seed_pilot_keep * kept.size())));

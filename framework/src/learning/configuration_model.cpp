@@ -111,19 +111,46 @@ inline void addTerms(const double* t, std::uint32_t m, double prune, double& bes
 }
 }  // namespace
 
+[[gnu::always_inline]] inline double ConfigurationModel::nearestRunTerm(const Run& run, const RunSpot& at) const {
+  const double j0 = run.delta2 > 0 ? at.e0 / run.delta2 : 0.0;
+  const std::uint32_t jn = static_cast<std::uint32_t>(std::clamp(std::nearbyint(j0), 0.0, static_cast<double>(run.size - 1)));
+  return log_w_[run.begin + jn] - runDistance2(run, at, jn) * inv2s2_;
+}
+
+[[gnu::always_inline]] inline bool ConfigurationModel::runWindow(const Run& run, const RunSpot& at, double best, std::uint32_t& lo,
+                                   std::uint32_t& hi) const {
+  lo = 0;
+  hi = run.size - 1;
+  if (!(run.delta2 > 0 && run.size > 1) || best == -std::numeric_limits<double>::infinity()) return true;
+  // s(j) = s_c + |delta|^2 (j - j0)^2 with s_c the line's least distance: the terms that can be
+  // within kPruneLog of the best have (j - j0)^2 <= (S - s_c) / |delta|^2.
+  const double j0 = at.e0 / run.delta2;
+  const double S = (run.max_log_w - (best - kPruneLog)) / inv2s2_;
+  const double sc = std::max(0.0, at.s0 - at.e0 * j0);
+  const double w = std::sqrt(std::max(0.0, S - sc) / run.delta2) + 1.0;
+  const double a = std::max(0.0, std::floor(j0 - w)), b = std::min(static_cast<double>(hi), std::ceil(j0 + w));
+  if (a > b) return false;
+  lo = static_cast<std::uint32_t>(a);
+  hi = static_cast<std::uint32_t>(b);
+  return true;
+}
+
 // Compiled for AVX2 and AVX-512 as well (core/simd.hpp).
 POEGRASP_HOT_CLONES double ConfigurationModel::logDensityRuns(const double* q) const {
-  const std::size_t d = static_cast<std::size_t>(dimension());
-  // Per run: s(j) = |q - k_begin - j delta|^2 = s0 - 2 j e0 + j^2 |delta|^2, least at j = e0 /
-  // |delta|^2 (clamped to the run), so no term of the run exceeds max_log_w - s_min / (2 sigma^2).
+  // Per run: least squared distance at j = e0 / |delta|^2 (clamped to the run), so no term of the
+  // run exceeds max_log_w - s_min / (2 sigma^2): the runs are visited best bound first.
   struct Item {
-    double bound, s0, e0;
+    double bound;
+    RunSpot at;
     std::uint32_t run;
   };
   Item items[kMaxRuns];
   std::size_t count = 0;
+  const std::size_t d = static_cast<std::size_t>(dimension());
   for (std::uint32_t r = 0; r < runs_.size(); ++r) {
     const Run& run = runs_[r];
+    // Written out here and in gradientRuns: the loop as a shared function measured 15-20 %
+    // slower here (configuration/ball_tree, 205 against 175 ns).
     const double* k = flat_.data() + static_cast<std::size_t>(run.begin) * d;
     const double* dl = deltas_.data() + run.delta;
     double s0 = 0.0, e0 = 0.0;
@@ -132,52 +159,37 @@ POEGRASP_HOT_CLONES double ConfigurationModel::logDensityRuns(const double* q) c
       s0 += x * x;
       e0 += x * dl[i];
     }
-    double smin = s0;
+    const RunSpot at{s0, e0};
+    double smin = at.s0;
     if (run.delta2 > 0) {
-      const double j = std::clamp(e0 / run.delta2, 0.0, static_cast<double>(run.size - 1));
-      smin = s0 - j * (2.0 * e0 - j * run.delta2);
+      const double j = std::clamp(at.e0 / run.delta2, 0.0, static_cast<double>(run.size - 1));
+      smin = at.s0 - j * (2.0 * at.e0 - j * run.delta2);
     }
     // Rounding margin: the bound must never exclude a term the exact distance would keep.
-    smin = std::max(0.0, smin - 1e-12 * (1.0 + s0));
-    Item it{run.max_log_w - smin * inv2s2_, s0, e0, r};
-    std::size_t at = count++;
-    for (; at > 0 && items[at - 1].bound < it.bound; --at) items[at] = items[at - 1];  // best bound first
-    items[at] = it;
+    smin = std::max(0.0, smin - 1e-12 * (1.0 + at.s0));
+    Item it{run.max_log_w - smin * inv2s2_, at, r};
+    std::size_t pos = count++;
+    for (; pos > 0 && items[pos - 1].bound < it.bound; --pos) items[pos] = items[pos - 1];
+    items[pos] = it;
   }
   double best = -std::numeric_limits<double>::infinity(), sum = 0.0;
   for (std::size_t n = 0; n < count; ++n) {
     const Item& it = items[n];
     if (it.bound < best - kPruneLog) break;  // sorted: no later run can reach the window either
     const Run& run = runs_[it.run];
-    const double* lw = log_w_.data() + run.begin;
-    auto s_at = [&](double j) { return std::max(0.0, it.s0 - j * (2.0 * it.e0 - j * run.delta2)); };
-    std::uint32_t lo = 0, hi = run.size - 1;
-    if (run.delta2 > 0 && run.size > 1) {
-      const double j0 = it.e0 / run.delta2;
-      if (best == -std::numeric_limits<double>::infinity()) {
-        // The first run: its term nearest the least distance sets a best to prune against.
-        const std::uint32_t jn = static_cast<std::uint32_t>(std::clamp(std::nearbyint(j0), 0.0, static_cast<double>(hi)));
-        const double t = lw[jn] - s_at(jn) * inv2s2_;
-        addTerms(&t, 1, kPruneLog, best, sum);
-        sum = 0.0;  // counted again below, in order
-      }
-      if (best > -std::numeric_limits<double>::infinity()) {
-        // s(j) = s_c + |delta|^2 (j - j0)^2 with s_c the line's least distance: the terms that can
-        // be within kPruneLog of the best have (j - j0)^2 <= (S - s_c) / |delta|^2, one index of
-        // margin each side for the rounding.
-        const double S = (run.max_log_w - (best - kPruneLog)) / inv2s2_;
-        const double sc = std::max(0.0, it.s0 - it.e0 * j0);
-        const double w = std::sqrt(std::max(0.0, S - sc) / run.delta2) + 1.0;
-        const double a = std::max(0.0, std::floor(j0 - w)), b = std::min(static_cast<double>(hi), std::ceil(j0 + w));
-        if (a > b) continue;
-        lo = static_cast<std::uint32_t>(a);
-        hi = static_cast<std::uint32_t>(b);
-      }
+    if (best == -std::numeric_limits<double>::infinity() && run.delta2 > 0 && run.size > 1) {
+      // The first run: its term nearest the least distance sets a best to prune against.
+      const double t = nearestRunTerm(run, it.at);
+      addTerms(&t, 1, kPruneLog, best, sum);
+      sum = 0.0;  // counted again below, in order
     }
+    std::uint32_t lo, hi;
+    if (!runWindow(run, it.at, best, lo, hi)) continue;
+    const double* lw = log_w_.data() + run.begin;
     double t[64];
     for (std::uint32_t j = lo; j <= hi;) {
       const std::uint32_t m = std::min<std::uint32_t>(64, hi - j + 1);
-      for (std::uint32_t c = 0; c < m; ++c) t[c] = lw[j + c] - s_at(static_cast<double>(j + c)) * inv2s2_;
+      for (std::uint32_t c = 0; c < m; ++c) t[c] = lw[j + c] - runDistance2(run, it.at, static_cast<double>(j + c)) * inv2s2_;
       addTerms(t, m, kPruneLog, best, sum);
       j += m;
     }
@@ -364,8 +376,8 @@ POEGRASP_HOT_CLONES double ConfigurationModel::gradientRuns(const double* q, dou
   for (std::size_t i = 0; i < d; ++i) grad[i] = 0.0;
   double best = -std::numeric_limits<double>::infinity(), sum = 0.0;
   for (const Run& run : runs_) {
-    // Every run's window against the best so far (no ordering: the value of
-    // logDensityGradient need not be logDensity's to the bit, only within its tolerance).
+    // Every run's window against the best so far or its own nearest term (no ordering: the value
+    // of logDensityGradient need not be logDensity's to the bit, only within its tolerance).
     const double* k = flat_.data() + static_cast<std::size_t>(run.begin) * d;
     const double* dl = deltas_.data() + run.delta;
     double s0 = 0.0, e0 = 0.0;
@@ -374,27 +386,13 @@ POEGRASP_HOT_CLONES double ConfigurationModel::gradientRuns(const double* q, dou
       s0 += x * x;
       e0 += x * dl[i];
     }
+    const RunSpot at{s0, e0};
+    std::uint32_t lo, hi;
+    if (!runWindow(run, at, std::max(best, nearestRunTerm(run, at)), lo, hi)) continue;
     const double* lw = log_w_.data() + run.begin;
-    auto s_at = [&](double j) { return std::max(0.0, s0 - j * (2.0 * e0 - j * run.delta2)); };
-    std::uint32_t lo = 0, hi = run.size - 1;
-    if (run.delta2 > 0 && run.size > 1) {
-      const double j0 = e0 / run.delta2;
-      const std::uint32_t jn = static_cast<std::uint32_t>(std::clamp(std::nearbyint(j0), 0.0, static_cast<double>(hi)));
-      const double tn = lw[jn] - s_at(jn) * inv2s2_;
-      const double ref = std::max(best, tn);
-      if (ref > -std::numeric_limits<double>::infinity()) {
-        const double S = (run.max_log_w - (ref - kPruneLog)) / inv2s2_;
-        const double sc = std::max(0.0, s0 - e0 * j0);
-        const double w = std::sqrt(std::max(0.0, S - sc) / run.delta2) + 1.0;
-        const double a = std::max(0.0, std::floor(j0 - w)), b = std::min(static_cast<double>(hi), std::ceil(j0 + w));
-        if (a > b) continue;
-        lo = static_cast<std::uint32_t>(a);
-        hi = static_cast<std::uint32_t>(b);
-      }
-    }
     double A = 0.0, B = 0.0;
     for (std::uint32_t j = lo; j <= hi; ++j) {
-      const double t = lw[j] - s_at(static_cast<double>(j)) * inv2s2_;
+      const double t = lw[j] - runDistance2(run, at, static_cast<double>(j)) * inv2s2_;
       if (t > best) {
         const double f = sum > 0 ? std::exp(best - t) : 0.0;
         sum *= f;

@@ -2,6 +2,7 @@
 // from configurations interpolated between the pre-grasp and the grasp and extrapolated past the
 // grasp (Eq. 14-16).
 #pragma once
+#include <algorithm>
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -89,6 +90,19 @@ class ConfigurationModel {
   };
   static constexpr std::size_t kMaxRuns = 32;
   std::vector<Run> runs_;
+  // Where q stands against a run, s0 = |q - k_begin|^2 and e0 = (q - k_begin).delta, so that
+  // kernel j of the run is at the squared distance s0 - 2 j e0 + j^2 |delta|^2 (runDistance2).
+  struct RunSpot {
+    double s0 = 0.0, e0 = 0.0;
+  };
+  static double runDistance2(const Run& run, const RunSpot& at, double j) {
+    return std::max(0.0, at.s0 - j * (2.0 * at.e0 - j * run.delta2));
+  }
+  // The term of the run's kernel nearest the line's closest point to q.
+  double nearestRunTerm(const Run& run, const RunSpot& at) const;
+  // The kernels [lo, hi] of `run` whose terms can be within kPruneLog of `best` (finite), one
+  // index of margin each side; false if there are none.
+  bool runWindow(const Run& run, const RunSpot& at, double best, std::uint32_t& lo, std::uint32_t& hi) const;
   double logDensityRuns(const double* q) const;
   double gradientRuns(const double* q, double* grad) const;
   void buildIndex();
